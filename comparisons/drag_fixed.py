@@ -147,6 +147,9 @@ def _set1_cases():
     return cases
 
 
+SET5_VARIANTS = ("kernel", "arithmetic", "harmonic", "geometric")
+REALISATION_SEEDS = (1, 2)  # glass and clump seeds beside 0: three realisations in all
+
 TIERS = {
     # Quick: set 5's arithmetic model for 0.3 Mpc of travel (~0.6 Gyr): the drag must oppose
     # the motion; the paper comparison rows are computed but this run is too short to judge them.
@@ -154,8 +157,7 @@ TIERS = {
                                                      "compare_with_paper": False}},
     # Ordered cheapest first, so that an interrupted run (spf verify --resume) has the most.
     "full": {
-        **{f"set5 {s}": {"symmetrisation": s}
-           for s in ("kernel", "arithmetic", "harmonic", "geometric")},
+        **{f"set5 {s}": {"symmetrisation": s} for s in SET5_VARIANTS},
         "set6 compact": {"temperature_k": 1e7, "velocity_kms": _velocity(1 / 3, 1e7)},
         "set6 extended": {"temperature_k": 1e7, "velocity_kms": _velocity(1 / 3, 1e7),
                           "clump_repulsion_kpc": 36.0},
@@ -163,11 +165,19 @@ TIERS = {
         # Set 5 again in the 1e8 K medium: "the speed of sound in the hot medium" does not say
         # which medium; spf's 1e8 K Mach 1 drag (set 1) is close to the paper's set-5 value.
         **{f"set5 T=1e8 {s}": {"symmetrisation": s, "temperature_k": 1e8,
-                               "velocity_kms": _velocity(1.0, 1e8)}
-           for s in ("kernel", "arithmetic", "harmonic", "geometric")},
+                               "velocity_kms": _velocity(1.0, 1e8)} for s in SET5_VARIANTS},
         # Figures 7-9: a Mach 1/3 clump (the remora regime) with tracked hot particles.
         "figs7-9 M=0.333 tracked": {"temperature_k": 1e7, "velocity_kms": _velocity(1 / 3, 1e7),
                                     "travel_mpc": 0.6, "track_grazers": 12},
+        # Independent realisations (issue 5: our error "from 3 independent realisations of glass
+        # and clump, where affordable"): set 5 again with glass and clump seeds 1 and 2, in both
+        # media. Their scatter is the error of the set-5 drags and is added to every set-1 point.
+        **{f"set5 {s} seed={k}": {"symmetrisation": s, "glass_seed": k, "clump_seed": k}
+           for k in REALISATION_SEEDS for s in SET5_VARIANTS},
+        **{f"set5 T=1e8 {s} seed={k}": {"symmetrisation": s, "temperature_k": 1e8,
+                                         "velocity_kms": _velocity(1.0, 1e8),
+                                         "glass_seed": k, "clump_seed": k}
+           for k in REALISATION_SEEDS for s in SET5_VARIANTS},
     },
 }
 

@@ -30,13 +30,65 @@ def by_case(summaries, prefix):
     return {s["case"]: s for s in summaries if s["case"].startswith(prefix)}
 
 
-def set1_points(summaries, printed_a0=False):
+SET5_VARIANTS = ("kernel", "arithmetic", "harmonic", "geometric")
+
+
+def realisation_seed(case):
+    """0 for a case run on the default glass and clump, k for a case named "... seed=k"."""
+    last = case.split()[-1]
+    return int(last[len("seed="):]) if last.startswith("seed=") else 0
+
+
+def set5_drags(summaries):
+    """{T_hot: {variant: [(seed, drag, block error), ...]}} over every set 5 case."""
+    drags = {}
+    for case, s in sorted(by_case(summaries, "set5").items(),
+                          key=lambda item: realisation_seed(item[0])):
+        variant = next(word for word in case.split() if word in SET5_VARIANTS)
+        temperature = measured(s, "T_hot")[0]
+        drag, error = measured(s, "drag")
+        drags.setdefault(temperature, {}).setdefault(variant, []).append(
+            (realisation_seed(case), drag, error))
+    return drags
+
+
+def realisation_mean(runs):
+    """(mean drag, its error, n, scatter of one run): with one run, its block error stands
+    for both; with several independent realisations the scatter is their standard deviation
+    and the mean's error the standard error."""
+    drags = np.array([drag for _, drag, _ in runs])
+    if len(drags) == 1:
+        return float(drags[0]), float(runs[0][2]), 1, float(runs[0][2])
+    scatter = float(np.std(drags, ddof=1))
+    return float(drags.mean()), scatter / np.sqrt(len(drags)), len(drags), scatter
+
+
+def pooled_relative_scatter(summaries):
+    """(relative standard deviation of one drag, degrees of freedom), pooled over every set 5
+    model that has more than one realisation; (nan, 0) when none has."""
+    squares, dof = 0.0, 0
+    for variants in set5_drags(summaries).values():
+        for runs in variants.values():
+            if len(runs) > 1:
+                drags = np.array([drag for _, drag, _ in runs])
+                squares += float(np.sum((drags / drags.mean() - 1.0) ** 2))
+                dof += len(drags) - 1
+    return (float(np.sqrt(squares / dof)), dof) if dof else (float("nan"), 0)
+
+
+def set1_points(summaries, printed_a0=False, drag_scatter=float("nan")):
     """(mach, R_eff/h_ij, error, T) for every set 1 case; with ``printed_a0`` R_eff is the
-    printed-a0 inversion, given the relative error of the self-consistent one."""
+    printed-a0 inversion, given the relative error of the self-consistent one. A finite
+    ``drag_scatter`` (relative realisation scatter of one drag) is added to each point's error,
+    carried through the drag law by the run's own d ln R_eff / d ln F."""
     points = []
     for s in by_case(summaries, "set1").values():
         mach, _ = measured(s, "Mach")
         r_eff, r_err = measured(s, "R_eff")
+        drag, drag_err = measured(s, "drag")
+        if np.isfinite(drag_scatter) and drag_err > 0:
+            slope = (r_err / r_eff) / (drag_err / drag)
+            r_err = float(np.hypot(r_err, drag_scatter * slope * r_eff))
         if printed_a0:
             r_printed, _ = measured(s, "R_eff (printed a0)")
             r_eff, r_err = r_printed, r_err * r_printed / r_eff
@@ -61,14 +113,19 @@ def fit_eq4(points):
 
 def fixed_velocity_tier_checks(summaries):
     rows = []
-    points = set1_points(summaries)
+    scatter, dof = pooled_relative_scatter(summaries)
+    if dof:
+        rows.append(checks.info("realisation scatter of one drag (relative)", scatter, "",
+                                f"std of set 5 drags over glass/clump seeds, pooled, {dof} "
+                                "degrees of freedom; added to every set 1 point"))
+    points = set1_points(summaries, drag_scatter=scatter)
     if len(points):
         a, a_err = fit_eq4(points)
         rows.append(checks.absolute("set 1: coefficient a of R_eff/h_ij = a M^-1/2", a,
                                     paper.EQ4_COEFFICIENT.value,
                                     float(np.hypot(a_err, paper.EQ4_COEFFICIENT.error)), "",
                                     "Tittley+2001 eq. 4 (2.4 +- 0.2); combined error"))
-        printed = set1_points(summaries, printed_a0=True)
+        printed = set1_points(summaries, printed_a0=True, drag_scatter=scatter)
         a_p, a_p_err = fit_eq4(printed)
         rows.append(checks.absolute("set 1: coefficient a, printed a0 = 1e-9 cm", a_p,
                                     paper.EQ4_COEFFICIENT.value,
@@ -80,12 +137,9 @@ def fixed_velocity_tier_checks(summaries):
                                     f"{mach:.2g}, T = {temperature:.0e} K", ratio, "",
                                     "issue 5: plateau below Mach 0.2? eq. 4 gives "
                                     f"{2.4 * mach ** -0.5:.2f}", error))
-    set5 = {}
-    for case, summary in by_case(summaries, "set5").items():
-        temperature = measured(summary, "T_hot")[0]
-        set5.setdefault(temperature, {})[case.split()[-1]] = measured(summary, "drag")
-    for temperature, drags in sorted(set5.items()):
-        rows += _set5_rows(drags, f"set 5 (T = {temperature:.0e} K)")
+    for temperature, variants in sorted(set5_drags(summaries).items()):
+        rows += _set5_rows({name: realisation_mean(runs) for name, runs in variants.items()},
+                           f"set 5 (T = {temperature:.0e} K)")
     set6 = by_case(summaries, "set6")
     if {"set6 compact", "set6 extended"} <= set(set6):
         compact, extended = set6["set6 compact"], set6["set6 extended"]
@@ -103,8 +157,22 @@ def fixed_velocity_tier_checks(summaries):
 
 
 def _set5_rows(drags, label):
-    """Set 5 drags against the paper's, their ratios, and the geometric mean's place."""
+    """Set 5 drags against the paper's, their ratios, and the geometric mean's place. ``drags``
+    maps a variant to ``realisation_mean``'s (mean, error, n, scatter)."""
     rows = []
+    for name, (mean, error, n, scatter) in drags.items():
+        if n > 1:
+            rows.append(checks.info(f"{label} drag, {name}: mean of {n} realisations", mean,
+                                    "dyne", "glass and clump seeds 0.."
+                                    f"{n - 1}; error: standard error (one run's scatter "
+                                    f"{scatter:.2g})", error))
+    for top, bottom in zip(("kernel", "arithmetic", "geometric"),
+                           ("arithmetic", "geometric", "harmonic")):
+        if {top, bottom} <= set(drags) and min(drags[top][2], drags[bottom][2]) > 1:
+            gap = drags[top][0] - drags[bottom][0]
+            rows.append(checks.info(f"{label}: (F_{top} - F_{bottom}) / its standard error",
+                                    gap / float(np.hypot(drags[top][1], drags[bottom][1])), "",
+                                    "significance of the order, from the realisations"))
     expected = {"kernel": paper.SET5_DRAG_KERNEL, "arithmetic": paper.SET5_DRAG_ARITHMETIC,
                 "harmonic": paper.SET5_DRAG_HARMONIC}
     for name, value in expected.items():

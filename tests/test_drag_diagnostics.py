@@ -101,3 +101,26 @@ def test_constraint_impulse_closes_the_momentum_budget():
     assert np.abs(budget).max() / scale < MOMENTUM_BUDGET_TOLERANCE
     drag = result.records["drag"]["force"]
     assert np.all(np.isfinite(drag)) and drag[len(drag) // 2:, 0].mean() < 0.0
+
+
+def _summary(case, drag, drag_error=1.0, temperature=1e7):
+    rows = [{"check": "drag", "measured": drag, "tolerance": drag_error},
+            {"check": "T_hot", "measured": temperature, "tolerance": float("nan")}]
+    return {"case": case, "checks": rows}
+
+
+def test_realisations_are_averaged_and_their_scatter_pooled():
+    from comparisons import drag_tiers
+
+    summaries = [_summary("set5 arithmetic", 9.0), _summary("set5 arithmetic seed=1", 10.0),
+                 _summary("set5 arithmetic seed=2", 11.0), _summary("set5 kernel", 20.0),
+                 _summary("set5 T=1e8 kernel seed=1", 5.0, temperature=1e8)]
+    drags = drag_tiers.set5_drags(summaries)
+    assert [seed for seed, _, _ in drags[1e7]["arithmetic"]] == [0, 1, 2]
+    assert drags[1e8]["kernel"] == [(1, 5.0, 1.0)]
+    mean, error, n, scatter = drag_tiers.realisation_mean(drags[1e7]["arithmetic"])
+    assert (mean, n, scatter) == (10.0, 3, 1.0)
+    assert np.isclose(error, 1.0 / np.sqrt(3.0))
+    assert drag_tiers.realisation_mean(drags[1e7]["kernel"]) == (20.0, 1.0, 1, 1.0)
+    relative, dof = drag_tiers.pooled_relative_scatter(summaries)
+    assert dof == 2 and np.isclose(relative, 0.1)  # deviations -0.1, 0, +0.1 over 2 dof
