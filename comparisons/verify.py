@@ -141,6 +141,14 @@ def _row(scene, check, default_case=""):
     return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}, "kind": row["kind"]}
 
 
+def _timing(summaries, total):
+    """Run time of the tier: the runs' own wall times summed (stored runs keep theirs, so a
+    report rebuilt with --resume or --stored-only still says what the tier cost) and this call's."""
+    runs = [s["wall_s"] for s in summaries if not s.get("figure_only")]
+    return (f"run time of the tier: {sum(runs):.0f} s ({sum(runs) / 3600:.2f} h) over "
+            f"{len(runs)} runs, the sum of each run's wall time; this invocation: {total:.1f} s")
+
+
 def _report(tier, table, summaries, total, discussions=None):
     judged = table[table["kind"] != "info"]
     n_pass = int(judged["passed"].sum())
@@ -148,7 +156,7 @@ def _report(tier, table, summaries, total, discussions=None):
              f"- git revision: `{git_revision()}`",
              f"- checks passed: {n_pass} / {len(judged)} (plus {len(table) - len(judged)} "
              "measured values marked 'info', whose tolerance column holds their error)",
-             f"- total wall time: {total:.1f} s", "",
+             f"- {_timing(summaries, total)}", "",
              "| scene | case | check | measured | expected | tolerance | units | result | reference |",
              "|---|---|---|---|---|---|---|---|---|"]
     for row in table.itertuples(index=False):
@@ -199,7 +207,7 @@ def _report_html(tier, table, summaries, total, discussions, out):
              "img{max-width:100%}</style></head><body>",
              f"<h1>spf verification report ({esc(tier)} tier)</h1>",
              f"<p>git revision <code>{esc(git_revision())}</code>; checks passed "
-             f"{int(judged['passed'].sum())} / {len(judged)}; wall time {total:.1f} s</p>",
+             f"{int(judged['passed'].sum())} / {len(judged)}; {esc(_timing(summaries, total))}</p>",
              "<table><tr>" + "".join(f"<th>{c}</th>" for c in
                                      ("scene", "case", "check", "measured", "expected",
                                       "tolerance", "units", "result", "reference")) + "</tr>"]
