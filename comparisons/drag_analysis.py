@@ -63,17 +63,17 @@ def effective_radii(force_dyne, velocity_kms, p):
     return consistent, printed
 
 
-def fit_deceleration(time, velocity, p, a0=drag_law.A0_SELF_CONSISTENT, points=200):
-    """Fit R_eff (Mpc, with 1-sigma error) to the clump's V(t) (code units) by integrating
-    dV/dt = -F_D(V, R_eff)/M (Tittley et al. 2001 sec. 5.1.2; reference.drag)."""
+def deceleration_fit(time, velocity, p, a0=drag_law.A0_SELF_CONSISTENT, points=200):
+    """Fit R_eff to the clump's V(t) (code units) by integrating dV/dt = -F_D(V, R_eff)/M
+    (Tittley et al. 2001 sec. 5.1.2; reference.drag), the initial velocity a nuisance
+    parameter: the reference.drag.EffectiveRadiusFit (cgs)."""
     t = np.asarray(time) * setup.UNITS.time_s
     v = np.asarray(velocity) * setup.UNITS.velocity_cm_s
     pick = np.unique(np.linspace(0, len(t) - 1, min(points, len(t))).astype(int))
     mass = p.clump_mass_msun * drag_law.SOLAR_MASS
     rho = p.hot_density_gcc * p.mass_density_factor
-    fit = drag_law.fit_effective_radius(t[pick], v[pick], mass, rho, p.temperature_k,
-                                        particle_diameter=a0)
-    return fit.radius / drag_law.MEGAPARSEC, fit.radius_error / drag_law.MEGAPARSEC
+    return drag_law.fit_effective_radius(t[pick], v[pick], mass, rho, p.temperature_k,
+                                         particle_diameter=a0)
 
 
 def captured_hot_particles(particles, centre, clump_velocity, box_mpc, radius, speed_fraction):
@@ -97,6 +97,41 @@ def remoras(states, box_mpc, radius, speed_fraction):
                                          speed_fraction).tolist())
         captured = ids if captured is None else captured & ids
     return sorted(captured or ())
+
+
+def sample_states(result):
+    """[(particles, clump centre, clump velocity)] at each of the run's "samples" records."""
+    motion = result.records["clump"]
+    states = []
+    for time, particles in result.records["samples"]:
+        k = min(int(np.searchsorted(motion["time"], time)), len(motion["time"]) - 1)
+        states.append((particles, motion["centre"][k], motion["velocity"][k]))
+    return states
+
+
+def remoras_of_run(result, p, h_ij):
+    """Ids of the remoras of a run by the criterion of its parameters (drag_setup.DragParams)."""
+    return remoras(sample_states(result), p.box_mpc, p.remora_radius_hij * h_ij,
+                   p.remora_speed_fraction)
+
+
+def shell_peak(r, xi, r_min, r_max):
+    """The highest peak of 1 + xi(r) with r_min <= r <= r_max: (radius, 1 + xi there, full
+    width at half maximum of 1 + xi about it, in r's units). Bins are those of ``r``."""
+    pick = np.flatnonzero((r >= r_min) & (r <= r_max))
+    if not len(pick):
+        return float("nan"), float("nan"), float("nan")
+    top = pick[np.argmax(xi[pick])]
+    height = 1.0 + xi[top]
+    half = 0.5 * height
+    lo = top
+    while lo > 0 and 1.0 + xi[lo - 1] > half:
+        lo -= 1
+    hi = top
+    while hi < len(r) - 1 and 1.0 + xi[hi + 1] > half:
+        hi += 1
+    spacing = float(np.median(np.diff(r))) if len(r) > 1 else 0.0
+    return float(r[top]), float(height), float(r[hi] - r[lo] + spacing)
 
 
 def correlation_about(points, centres, box, bins, density):

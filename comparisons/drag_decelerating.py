@@ -3,7 +3,10 @@
 Tittley et al. 2001 sets 2 and 3 (sec. 5.1.2-5.1.3): R_eff is fitted to the clump's V(t) by
 integrating dV/dt = -F_D(V, R_eff)/M (eq. 1, reference.drag.fit_effective_radius), with the
 self-consistent a0 (the printed a0 alongside); the measured h_clump, h_hot and h_ij give the
-Tables 1 and 2 columns, compared row by row with the paper's.
+Tables 1 and 2 columns, compared row by row with the paper's. Remoras (sec. 5.2.1: 44 in the
+Mach 1/3 run, none at Mach 1 and 2; criterion in drag_setup.DragParams) and the shell of the
+hot-about-clump correlation function (Fig. 6: just beyond 2 h_ij, 100x overabundant, ~10 kpc
+wide) are measured in the final state and compared for the x1 models, which Figs. 4-6 show.
 """
 
 from dataclasses import dataclass
@@ -21,6 +24,13 @@ NAME = "drag_decelerating"
 DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper sets 2 and 3)"
 
 MACH_LABELS = {1.0 / 3.0: "1/3", 1.0: "1", 2.0: "2"}
+REMORAS = {"1/3": paper.REMORAS_MACH_THIRD, "1": paper.REMORAS_MACH_1, "2": paper.REMORAS_MACH_2}
+REMORA_COUNT_TOLERANCE = 0.5  # the paper gives neither an error nor its capture criterion:
+# a count within a factor ~2 of 44 shows the same shell
+REMORA_NONE_LIMIT = 2  # "none": up to 2 hot particles co-moving by chance are not a shell
+SHELL_SEARCH_HIJ = (1.0, 4.0)  # the shell peak is looked for between h_ij and 4 h_ij
+SHELL_POSITION_TOLERANCE = 0.25  # "just beyond 2 h_ij": the paper's own 2 h_ij is 70-137 kpc
+SHELL_LOG_OVERABUNDANCE_TOLERANCE = 0.5  # "2 orders of magnitude": within a factor ~3 of 100
 
 
 @dataclass(frozen=True)
@@ -32,21 +42,28 @@ initial_conditions = setup.initial_conditions
 
 
 def physics(p):
-    return [setup.hydro(p), setup.gravity(p), *setup.repulsion(p), *setup.measurements()]
+    return [setup.hydro(p), setup.gravity(p), *setup.repulsion(p), *setup.measurements(),
+            setup.samples(p)]
+
+
+def mach_label(p):
+    """"1/3", "1" or "2" when the run is at one of the paper's Mach numbers, else None."""
+    mach = float(setup.mach(p))
+    label = min(MACH_LABELS, key=lambda m: abs(np.log(m / mach)))
+    return MACH_LABELS[label] if abs(np.log(label / mach)) <= 0.1 else None
 
 
 def table_rows(p):
     """The paper's rows for this run: Table 1 (number density factor) and/or Table 2 (mass
     density factor); the x1 model appears in both."""
-    mach = float(setup.mach(p))
-    label = min(MACH_LABELS, key=lambda m: abs(np.log(m / mach)))
-    if abs(np.log(label / mach)) > 0.1:
+    label = mach_label(p)
+    if label is None:
         return []
     rows = []
     if p.mass_density_factor == 1 and p.number_density_factor in (1, 2, 5):
-        rows.append(paper.table_row(1, MACH_LABELS[label], p.number_density_factor))
+        rows.append(paper.table_row(1, label, p.number_density_factor))
     if p.number_density_factor == 1 and p.mass_density_factor in (1, 2, 5):
-        rows.append(paper.table_row(2, MACH_LABELS[label], p.mass_density_factor))
+        rows.append(paper.table_row(2, label, p.mass_density_factor))
     return rows
 
 
@@ -59,13 +76,52 @@ def summary(result, p):
     t = motion["time"]
     keep = t >= p.transient_fraction * t[-1]  # the fit sees only the post-transient record
     v = motion["velocity"][keep, 0]
-    r_eff, r_err = analysis.fit_deceleration(t[keep], v, p)
-    r_printed, r_printed_err = analysis.fit_deceleration(t[keep], v, p, a0=drag_law.A0_PRINTED)
+    mpc, kms = drag_law.MEGAPARSEC, setup.UNITS.velocity_cm_s
+    fits = {a0: analysis.deceleration_fit(t[keep], v, p, a0=a0)
+            for a0 in (drag_law.A0_SELF_CONSISTENT, drag_law.A0_PRINTED)}
+    consistent, printed = fits[drag_law.A0_SELF_CONSISTENT], fits[drag_law.A0_PRINTED]
+    r_eff, r_err = consistent.radius / mpc, consistent.radius_error / mpc
+    r_printed, r_printed_err = printed.radius / mpc, printed.radius_error / mpc
     h_clump, h_hot, h_ij = analysis.smoothing_lengths(result.particles, motion["centre"][-1], p)
+    last, centre, velocity = analysis.sample_states(result)[-1]
+    captured_last = analysis.captured_hot_particles(last, centre, velocity, p.box_mpc,
+                                                    p.remora_radius_hij * h_ij,
+                                                    p.remora_speed_fraction)
+    from .drag_figures import correlation
+
+    r_kpc, xi_clump, _ = correlation(result.particles, p)
+    h_ij_kpc = h_ij / setup.KPC
+    shell_r, shell_height, shell_width = analysis.shell_peak(
+        r_kpc, xi_clump, SHELL_SEARCH_HIJ[0] * h_ij_kpc, SHELL_SEARCH_HIJ[1] * h_ij_kpc)
+    # Poisson context: hot particles a uniform medium puts in the peak bin about one centre
+    # (the clump is ~5 kpc across, so its centres see nearly the same particles)
+    n_hot = int(np.sum(result.particles.group == setup.MEDIUM))
+    bin_mpc = float(np.median(np.diff(r_kpc))) * setup.KPC
+    uniform_in_bin = n_hot / p.box_mpc ** 3 * 4.0 * np.pi * (shell_r * setup.KPC) ** 2 * bin_mpc
     return {"r_eff_mpc": r_eff, "r_eff_error_mpc": r_err, "r_eff_printed_a0_mpc": r_printed,
             "r_eff_printed_a0_error_mpc": r_printed_err, "h_clump_mpc": h_clump,
             "h_hot_mpc": h_hot, "h_ij_mpc": h_ij, "mach": float(setup.mach(p)),
-            "final_velocity_kms": float(motion["velocity"][-1, 0])}
+            "final_velocity_kms": float(motion["velocity"][-1, 0]),
+            "fit_start_time": float(t[keep][0]),
+            "fit_initial_velocity_kms": consistent.initial_velocity / kms,
+            "fit_initial_velocity_printed_a0_kms": printed.initial_velocity / kms,
+            "remoras": len(analysis.remoras_of_run(result, p, h_ij)),
+            "captured_last_sample": len(captured_last), "shell_radius_kpc": shell_r,
+            "shell_one_plus_xi": shell_height, "shell_width_kpc": shell_width,
+            "shell_uniform_count": float(uniform_in_bin)}
+
+
+def figure(result, p, out_dir):
+    """Figs. 4-6 of the paper from the final state, and V(t) with both drag-law fits."""
+    from .drag_figures import deceleration_panels, drag_figure
+
+    s = summary(result, p)
+    fits = [("a0 = 1e-10 cm", s["r_eff_mpc"], s["fit_initial_velocity_kms"],
+             drag_law.A0_SELF_CONSISTENT),
+            ("printed a0 = 1e-9 cm", s["r_eff_printed_a0_mpc"],
+             s["fit_initial_velocity_printed_a0_kms"], drag_law.A0_PRINTED)]
+    return drag_figure(result, p, physics(p), out_dir, bottom=lambda axes: deceleration_panels(
+        axes, result, p, fits, s["fit_start_time"], s["h_ij_mpc"]))
 
 
 def metrics(result, p):
@@ -83,7 +139,21 @@ def metrics(result, p):
         checks.info("Mach", s["mach"], "", "V / V_s, eq. 3"),
         checks.info("V", p.velocity_kms, "km/s", "initial"),
         checks.info("T_hot", p.temperature_k, "K", "imposed"),
+        checks.info("hot particles captured at the last sample", s["captured_last_sample"],
+                    "particles", "remora criterion at one sample only (no dwell time)"),
+        checks.info("correlation shell: 1 + xi at the peak", s["shell_one_plus_xi"], "",
+                    f"hot about clump, highest bin in {SHELL_SEARCH_HIJ[0]:g}-"
+                    f"{SHELL_SEARCH_HIJ[1]:g} h_ij, final state"),
+        checks.info("correlation shell: radius / 2 h_ij", s["shell_radius_kpc"] * setup.KPC /
+                    (2.0 * s["h_ij_mpc"]), "", "peak bin"),
+        checks.info("correlation shell: width", s["shell_width_kpc"], "kpc",
+                    "full width at half maximum of 1 + xi"),
+        checks.info("correlation shell: hot particles a uniform medium puts in the peak bin",
+                    s["shell_uniform_count"], "particles",
+                    "Poisson context: with ~1 expected, a peak 1 + xi of a few is noise"),
     ]
+    rows += _paper_remora_and_shell_rows(s, p) or [
+        checks.info("remoras", s["remoras"], "particles", "criterion: drag_setup.DragParams")]
     for row in table_rows(p):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
         for name, key, ours, our_error in (
@@ -98,6 +168,38 @@ def metrics(result, p):
             rows.append(checks.absolute(f"{name} vs Table {row.table}", ours, value,
                                         float(np.hypot(error, our_error)), "",
                                         f"{where}; combined error"))
+    return rows
+
+
+def _paper_remora_and_shell_rows(s, p):
+    """Remora count against sec. 5.2.1 (x1 models at the paper's Mach numbers), and at Mach 1/3
+    the correlation shell against Fig. 6."""
+    label = mach_label(p)
+    if label is None or p.number_density_factor != 1 or p.mass_density_factor != 1:
+        return []
+    expected = REMORAS[label]
+    where = f"Tittley+2001 {expected.citation}, Mach {label}"
+    if expected.value > 0:
+        rows = [checks.relative("remoras", s["remoras"], expected.value, REMORA_COUNT_TOLERANCE,
+                                "particles", where)]
+    else:
+        rows = [checks.upper_bound("remoras", s["remoras"], REMORA_NONE_LIMIT, "particles",
+                                   where + " ('none')")]
+    if label == "1/3":
+        rows += [
+            checks.relative("correlation shell radius / 2 h_ij", s["shell_radius_kpc"] *
+                            setup.KPC / (2.0 * s["h_ij_mpc"]), 1.0, SHELL_POSITION_TOLERANCE,
+                            "", f"Tittley+2001 {paper.SHELL_RADIUS.citation} ('just beyond "
+                            "2h_ij')"),
+            checks.absolute("correlation shell: log10 of the overabundance",
+                            np.log10(max(s["shell_one_plus_xi"], 1e-30)),
+                            np.log10(paper.SHELL_OVERABUNDANCE.value),
+                            SHELL_LOG_OVERABUNDANCE_TOLERANCE, "",
+                            f"Tittley+2001 {paper.SHELL_OVERABUNDANCE.citation}"),
+            checks.info("correlation shell width (paper)", s["shell_width_kpc"], "kpc",
+                        f"Tittley+2001 {paper.SHELL_WIDTH.citation}: 10 kpc; not judged, "
+                        "our bins are 4 kpc", expected=paper.SHELL_WIDTH.value),
+        ]
     return rows
 
 

@@ -5,7 +5,8 @@ clump's frame with circles of radius 2 h_clump and 2 h_hot; 6 the correlation fu
 particles about clump particles (and of hot about hot, dashed); 7 the paths of tracked hot
 particles in the clump's frame; 8 the pressure and viscous forces perpendicular to the motion on
 the tracked particle that ends closest to the clump; 9 the momentum each force gave it.
-Panels 7-9 need the run to track particles (drag_fixed ``track_grazers`` > 0).
+Panels 7-9 need the run to track particles (drag_fixed ``track_grazers`` > 0); the
+decelerating scene draws V(t) and its fits in the lower row instead.
 """
 
 from pathlib import Path
@@ -44,7 +45,8 @@ def correlation(particles, p):
     return r / setup.KPC, xi_clump, xi_hot
 
 
-def drag_figure(result, p, specs, out_dir, name="drag_run.png"):
+def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
+    """The six panels; ``bottom(axes)``, if given, draws the lower row instead of figs 7-9."""
     import matplotlib.pyplot as plt
 
     particles = result.particles
@@ -86,7 +88,9 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png"):
     ax.legend(fontsize=8)
 
     track = result.records.get("grazers")
-    if track is not None and len(track["time"]) and track["position"].shape[1] > 0:
+    if bottom is not None:
+        bottom(axes[1])
+    elif track is not None and len(track["time"]) and track["position"].shape[1] > 0:
         _grazer_panels(axes[1], track, motion, p)
     else:
         for ax in axes[1]:
@@ -129,3 +133,55 @@ def _grazer_panels(axes, track, motion, p):
     axes[2].set(xlabel="t [Gyr]", ylabel="cumulative dv along the motion [km/s]",
                 title="(9) momentum gained per unit mass")
     axes[2].legend(fontsize=8)
+
+
+def deceleration_panels(axes, result, p, fits, fit_start, h_ij):
+    """V(t) of the clump with the drag-law curves of the fits (``fits``: [(label, R_eff in Mpc,
+    fitted initial velocity in km/s, a0 in cm)], starting at code time ``fit_start``), the
+    residuals of each fit, and the remora criterion (``remora_panel``)."""
+    from reference import drag as drag_law
+
+    motion = result.records["clump"]
+    t_gyr = motion["time"] / setup.GYR
+    v = motion["velocity"][:, 0]
+    fitted = motion["time"] >= fit_start
+    ax, res = axes[0], axes[1]
+    ax.plot(t_gyr, v, "k-", lw=1.5, label="spf clump V(t)")
+    mass = p.clump_mass_msun * drag_law.SOLAR_MASS
+    rho = p.hot_density_gcc * p.mass_density_factor
+    t_s = motion["time"][fitted] * setup.UNITS.time_s
+    for (label, radius_mpc, v0_kms, a0), style in zip(fits, ("C3--", "C2:")):
+        if not (np.isfinite(radius_mpc) and np.isfinite(v0_kms)):
+            continue
+        model = drag_law.decelerating_velocity(
+            t_s, radius_mpc * drag_law.MEGAPARSEC, v0_kms * setup.UNITS.velocity_cm_s, mass,
+            rho, p.temperature_k, particle_diameter=a0) / setup.UNITS.velocity_cm_s
+        ax.plot(t_gyr[fitted], model, style, label=f"eq. 1 fit, {label}: R_eff = "
+                f"{radius_mpc * 1e3:.0f} kpc")
+        res.plot(t_gyr[fitted], v[fitted] - model, style, label=label)
+    ax.axvline(fit_start / setup.GYR, color="0.6", lw=0.8, label="fit starts (transient skipped)")
+    ax.set(xlabel="t [Gyr]", ylabel="V [km/s]", title="V(t) and the drag-law fits")
+    ax.legend(fontsize=7)
+    res.axhline(0.0, color="0.5", lw=0.8)
+    res.set(xlabel="t [Gyr]", ylabel="V - V_fit [km/s]", title="fit residuals")
+    res.legend(fontsize=7)
+    remora_panel(axes[2], result, p, h_ij)
+
+
+def remora_panel(ax, result, p, h_ij):
+    """Hot particles near the clump at the last sample: speed relative to the clump (in units
+    of the clump's speed) against distance (in h_ij), with the remora criterion's box."""
+    particles, centre, velocity = analysis.sample_states(result)[-1]
+    hot = particles.group == setup.MEDIUM
+    d = clump_frame(particles, centre, p.box_mpc)[hot]
+    r = np.sqrt(np.einsum("ij,ij->i", d, d)) / h_ij
+    dv = particles.velocity[hot] - velocity
+    speed = np.sqrt(np.einsum("ij,ij->i", dv, dv)) / max(float(np.linalg.norm(velocity)), 1e-30)
+    near = r < 6.0
+    ax.plot(r[near], speed[near], ".", ms=3, color="C0")
+    ax.plot([0, p.remora_radius_hij, p.remora_radius_hij], [p.remora_speed_fraction] * 2 + [0],
+            "r-", lw=1, label="remora criterion (at every sample)")
+    ax.axvline(2.0, color="0.5", ls=":", lw=0.8, label="2 h_ij")
+    ax.set(xlabel="r / h_ij", ylabel="|v - V_clump| / |V_clump|", ylim=(0, 2),
+           title="hot particles near the clump, last sample")
+    ax.legend(fontsize=7)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from reference import tittley2001 as paper
-from spf.physics import Samples, Track
+from spf.physics import Track
 
 from . import checks
 from . import drag_analysis as analysis
@@ -28,10 +28,6 @@ DESCRIPTION = "cold clump held at constant velocity in the hot periodic medium (
 @dataclass(frozen=True)
 class Params(setup.DragParams):
     transient_fraction: float = 0.3  # skip the first 30 % of the run: the flow is still forming
-    remora_radius_hij: float = 3.0  # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
-    remora_speed_fraction: float = 0.25  # co-moving: within a quarter of V of the clump
-    remora_dwell_fraction: float = 0.2  # captured throughout the last 20 % of the run
-    remora_samples: int = 5
     track_grazers: int = 0  # > 0: track this many hot particles near the path (figs 7-9)
     compare_with_paper: bool = True  # False: the eq. 4 rows are info (runs too short to judge)
 
@@ -39,17 +35,12 @@ class Params(setup.DragParams):
 initial_conditions = setup.initial_conditions
 
 
-def sample_times(p):
-    start = (1.0 - p.remora_dwell_fraction) * p.t_end
-    return tuple(np.linspace(start, p.t_end, p.remora_samples))
-
-
 def physics(p):
     track = ([Track(setup.grazer_ids(p, p.track_grazers), name="grazers")]
              if p.track_grazers > 0 else [])
     return [setup.hydro(p, split_viscosity=p.track_grazers > 0), setup.gravity(p),
             *setup.repulsion(p), setup.constraint(p), *setup.measurements(),
-            Samples(sample_times(p), name="samples"), *track]
+            setup.samples(p), *track]
 
 
 def figure(result, p, out_dir):
@@ -69,12 +60,7 @@ def summary(result, p):
     h_clump, h_hot, h_ij = analysis.smoothing_lengths(result.particles, motion["centre"][-1], p)
     r_eff, r_eff_printed = analysis.effective_radii(force, p.velocity_kms, p)
     r_hi, _ = analysis.effective_radii(force + error, p.velocity_kms, p)
-    states = []
-    for time, particles in result.records["samples"]:
-        k = int(np.searchsorted(motion["time"], time))
-        states.append((particles, motion["centre"][k], motion["velocity"][k]))
-    captured = analysis.remoras(states, p.box_mpc, p.remora_radius_hij * h_ij,
-                                p.remora_speed_fraction)
+    captured = analysis.remoras_of_run(result, p, h_ij)
     cross_section = analysis.cross_section(result.particles, motion["centre"][-1], h_ij, p)
     return {"drag_dyne": force, "drag_error_dyne": error, "r_eff_mpc": r_eff,
             "r_eff_error_mpc": abs(r_hi - r_eff), "r_eff_printed_a0_mpc": r_eff_printed,

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from spf.particles import Box, Particles
-from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro
+from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro, Samples
 from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, internal_energy_from_temperature)
 
 from .clump_relax import GYR, KPC, UNITS, relaxed_clump
@@ -60,6 +60,14 @@ class DragParams:
     clump_repulsion_kpc: float = 0.0  # set 6: > 0 spreads the clump (clump_relax.repulsion)
     travel_mpc: float = 1.2  # run until the clump has moved this far (at the initial speed)
     output_times: tuple = ()
+    # Remoras (sec. 5.2.1; the paper gives no criterion): hot particles within remora_radius_hij
+    # h_ij of the clump centre moving within remora_speed_fraction of the clump's speed relative
+    # to it, at each of remora_samples samples spread over the last remora_dwell_fraction of
+    # the run.
+    remora_radius_hij: float = 3.0  # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
+    remora_speed_fraction: float = 0.25  # co-moving: within a quarter of the clump's speed
+    remora_dwell_fraction: float = 0.2  # captured throughout the last 20 % of the run
+    remora_samples: int = 5
 
     @property
     def t_end(self):
@@ -154,6 +162,16 @@ def repulsion(p):
 
 def measurements():
     return [GroupForce(CLUMP, "hydro", name="drag"), GroupMotion(CLUMP, name="clump")]
+
+
+def sample_times(p):
+    """Times of the remora samples: evenly over the last remora_dwell_fraction of the run."""
+    start = (1.0 - p.remora_dwell_fraction) * p.t_end
+    return tuple(np.linspace(start, p.t_end, p.remora_samples))
+
+
+def samples(p):
+    return Samples(sample_times(p), name="samples")
 
 
 def constraint(p):

@@ -124,3 +124,12 @@ def test_realisations_are_averaged_and_their_scatter_pooled():
     assert drag_tiers.realisation_mean(drags[1e7]["kernel"]) == (20.0, 1.0, 1, 1.0)
     relative, dof = drag_tiers.pooled_relative_scatter(summaries)
     assert dof == 2 and np.isclose(relative, 0.1)  # deviations -0.1, 0, +0.1 over 2 dof
+
+
+def test_shell_peak_finds_position_height_and_width():
+    r = np.arange(2.0, 400.0, 4.0)
+    xi = 99.0 * np.exp(-0.5 * ((r - 138.0) / 4.25) ** 2)  # 1 + xi peaks at 100, FWHM 10 kpc
+    xi[r < 40.0] = 500.0  # a higher peak outside the search range is ignored
+    radius, height, width = analysis.shell_peak(r, xi, 60.0, 300.0)
+    assert radius == 138.0 and np.isclose(height, 100.0)
+    assert abs(width - 10.0) <= 4.0  # within one 4 kpc bin

@@ -31,11 +31,16 @@ def test_small_fixed_velocity_model_has_finite_opposing_drag():
     assert summary["n_particles"] > 2000
 
 
-def test_small_decelerating_model_slows_down():
-    result, checks, _ = run_scene(drag_decelerating, SMALL, progress=False)
+def test_small_decelerating_model_slows_down(tmp_path):
+    result, checks, _ = run_scene(drag_decelerating, SMALL, tmp_path, progress=False)
     assert check(checks, "clump slows down (V_end / V_0)").passed
     v = result.records["clump"]["velocity"][:, 0]
     assert v[-1] < v[0]
+    # Mach 1 x1: the remora count is judged against the paper's "none"; the shell is measured
+    assert check(checks, "remoras").kind == "upper_bound"
+    assert np.isfinite(check(checks, "correlation shell: radius / 2 h_ij").measured)
+    assert len(result.records["samples"]) == drag_decelerating.Params().remora_samples
+    assert any(tmp_path.rglob("*.png"))  # figs 4-6 and V(t) with its fits
 
 
 def test_unknown_drag_parameter_is_refused():
