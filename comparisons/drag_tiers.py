@@ -16,6 +16,8 @@ from . import checks
 SET5_DRAG_RELATIVE_TOLERANCE = 0.3  # paper drags carry no error; its R_eff errors (5-10 %,
 # Table 1) imply 10-20 % on a drag, plus our realisation scatter: 30 % stated up front
 RATIO_RELATIVE_TOLERANCE = 0.2  # ratios of two such drags: their rounding (2.33 vs 2.4) and ours
+ORDER_SIGNIFICANCE = 1.0  # a step in the symmetrisation order counts when it exceeds one
+# standard error of the realisation means (a weaker difference is not a measured order)
 DENSITY_EXPONENT_TOLERANCE = 0.15  # the paper writes "~1/3"; 0.15 absolute separates 1/3 from 2/3
 
 
@@ -186,15 +188,29 @@ def _set5_rows(drags, label):
             rows.append(checks.relative(f"{label} drag ratio {top} / {bottom}",
                                         drags[top][0] / drags[bottom][0], value.value,
                                         RATIO_RELATIVE_TOLERANCE, "", value.citation))
+    realised = min((n for _, _, n, _ in drags.values()), default=1) > 1
+    margin = ORDER_SIGNIFICANCE if realised else 0.0
+    how = (f" (each step > {ORDER_SIGNIFICANCE:g} standard error of the realisations)"
+           if realised else " (one realisation: means only)")
+
+    def above(top, bottom, by):
+        """top exceeds bottom by more than ``by`` standard errors of their difference."""
+        gap = drags[top][0] - drags[bottom][0]
+        return gap > by * float(np.hypot(drags[top][1], drags[bottom][1])) if realised else gap > 0
+
     if {"arithmetic", "harmonic", "geometric"} <= set(drags):
-        g, a, h = drags["geometric"][0], drags["arithmetic"][0], drags["harmonic"][0]
-        rows.append(checks.Check(f"{label}: geometric drag between harmonic and arithmetic",
-                                 float(h <= g <= a), 1.0, 1.0, "bool",
+        # "between": not significantly outside [harmonic, arithmetic]
+        inside = above("arithmetic", "geometric", -margin) and above("geometric", "harmonic",
+                                                                     -margin)
+        rows.append(checks.Check(f"{label}: geometric drag between harmonic and arithmetic"
+                                 + (f" (not outside by > {margin:g} standard error)"
+                                    if realised else how),
+                                 float(inside), 1.0, 1.0, "bool",
                                  "Tittley+2001 sec. 6 (predicted, never run)", "lower_bound"))
     if {"kernel", "arithmetic", "harmonic"} <= set(drags):
-        k, a, h = drags["kernel"][0], drags["arithmetic"][0], drags["harmonic"][0]
-        rows.append(checks.Check(f"{label}: order kernel > arithmetic > harmonic",
-                                 float(k > a > h), 1.0, 1.0, "bool",
+        ordered = above("kernel", "arithmetic", margin) and above("arithmetic", "harmonic", margin)
+        rows.append(checks.Check(f"{label}: order kernel > arithmetic > harmonic{how}",
+                                 float(ordered), 1.0, 1.0, "bool",
                                  "Tittley+2001 sec. 5.1.4", "lower_bound"))
     return rows
 

@@ -133,3 +133,21 @@ def test_shell_peak_finds_position_height_and_width():
     radius, height, width = analysis.shell_peak(r, xi, 60.0, 300.0)
     assert radius == 138.0 and np.isclose(height, 100.0)
     assert abs(width - 10.0) <= 4.0  # within one 4 kpc bin
+
+
+def test_symmetrisation_order_needs_significance_once_realised():
+    from comparisons import drag_tiers
+
+    # kernel clearly above; arithmetic and harmonic equal within their scatter
+    values = {"kernel": (20.0, 21.0, 19.0), "arithmetic": (10.0, 12.0, 8.0),
+              "harmonic": (9.0, 12.0, 6.0), "geometric": (9.5, 12.0, 7.0)}
+    summaries = [_summary("set5 " + name + ("" if k == 0 else f" seed={k}"), drag)
+                 for name, drags in values.items() for k, drag in enumerate(drags)]
+    rows = {r.check: r for r in drag_tiers.fixed_velocity_tier_checks(summaries)}
+    order = next(r for name, r in rows.items() if "order kernel" in name)
+    between = next(r for name, r in rows.items() if "geometric drag between" in name)
+    assert not order.passed  # arithmetic > harmonic by 1 with a standard error of ~2.3
+    assert between.passed  # geometric is not significantly outside [harmonic, arithmetic]
+    single = [_summary(f"set5 {name}", drags[0]) for name, drags in values.items()]
+    rows = {r.check: r for r in drag_tiers.fixed_velocity_tier_checks(single)}
+    assert next(r for name, r in rows.items() if "order kernel" in name).passed  # means only

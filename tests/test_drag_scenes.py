@@ -5,7 +5,8 @@ that they run in seconds. At this size the clump has fewer than N_SPH particles,
 by hot neighbours and h_clump ~ h_hot: the symmetrisations cannot differ (measured: kernel,
 arithmetic and harmonic drags agree to 1 % at 3,000 hot / 20 clump particles), and with a
 100-particle clump in 3,000 hot particles the drag's block error (~60 %) hides any ordering. The
-ordering test therefore uses the paper's size and is marked slow.
+ordering test therefore uses the paper's size and is marked slow; even there only kernel >
+(arithmetic, harmonic) is resolved (see the test).
 """
 
 import numpy as np
@@ -52,9 +53,15 @@ def test_unknown_drag_parameter_is_refused():
 
 @pytest.mark.slow
 def test_symmetrisation_ordering_at_the_papers_size():
-    """Tittley+2001 sec. 5.1.4: at Mach 1, drag(kernel) > drag(arithmetic) > drag(harmonic)."""
+    """Tittley+2001 sec. 5.1.4: at Mach 1, drag(kernel) > drag(arithmetic) > drag(harmonic).
+
+    Only the first step is resolved at the paper's size. Over three glass/clump realisations
+    (full tier) kernel exceeds arithmetic by 3.2 standard errors in 1e7 K gas, but arithmetic,
+    geometric and harmonic agree within 0.1 standard error (7.8, 7.7, 7.6 e34 dyne, one run's
+    scatter ~1e34). Seed 0 happens to order all three; asserting arithmetic > harmonic would
+    test that luck, so this test asserts the resolved step only."""
     drags = {}
     for name in ("kernel", "arithmetic", "harmonic"):
         _, checks, _ = run_scene(drag_fixed, {"symmetrisation": name}, progress=False)
         drags[name] = check(checks, "drag").measured
-    assert drags["kernel"] > drags["arithmetic"] > drags["harmonic"]
+    assert drags["kernel"] > max(drags["arithmetic"], drags["harmonic"])
