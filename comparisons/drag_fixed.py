@@ -178,6 +178,15 @@ def tier_figure(summaries, out_dir):
 
 
 DISCUSSION = """
+Pass criteria. A row with a paper error passes when |measured - expected| is within the
+combined error, sqrt(paper's^2 + ours^2). Ours is the drag's standard error over ten block means
+of the time series; for set 1 the scatter between three independent realisations of glass and
+clump (set 5 rerun with seeds 1 and 2: 12 % per drag, pooled over 8 models, 16 degrees of
+freedom) is added, carried through the drag law. Where the paper gives no error the tolerance is
+stated in the row and named in the code with its reason: set-5 drags 30 %, drag and
+cross-section ratios 20 %, the set-3 exponent 0.15 absolute; the order of the symmetrisations
+counts only steps larger than one standard error of the realisation means.
+
 How to read the drag rows. Every paper comparison inverts a measured drag through the paper's own
 drag law (eq. 1, A1-A4). DESIGN.md's erratum fixes a0 = 1e-10 cm, chosen so that the paper's
 set-5 drag (1.0e36 dyne "at the speed of sound in the hot medium", read as 484 km/s in 1e7 K gas)
@@ -190,13 +199,15 @@ That is 0.7 rho V^2 pi (2 h_ij)^2, the ram pressure on a sphere of radius 2 h_ij
 coefficient of 0.7: the size one expects for a blunt body at Mach 1. With a0 = 1e-10 cm it
 inverts to R_eff = 0.28 h_ij, and every eq. 4 row FAILS (set 1 fit: a = 0.25, paper 2.4 +- 0.2).
 
-With the printed a0 the same drags give R_eff/h_ij = 2.28 M^-1/2 over set 1 (Mach 0.2 to 2,
-both media), inside eq. 4's 2.4 +- 0.2; the 1e7 K and 1e8 K models agree at equal Mach number
-(2.96 and 3.03 at Mach 0.5, 2.08 and 2.14 at Mach 1), so the paper's finding that R_eff depends
-on the Mach number alone is reproduced. The decelerating Mach-1 model agrees independently:
-R_eff = 0.151 Mpc with the printed a0 (Table 1: 0.19 +- 0.01). And set 5 run in the 1e8 K
-medium gives kernel 9.9e35, arithmetic 7.9e35 and harmonic 7.0e35 dyne against the paper's
-1.4e36, 1.0e36 and 0.6e36: all three within the stated 30 %.
+With the printed a0 the same drags give R_eff/h_ij = (2.32 +- 0.07) M^-1/2 over set 1 (Mach 0.2
+to 2, both media, realisation scatter included), inside eq. 4's 2.4 +- 0.2; the 1e7 K and 1e8 K
+models agree at equal Mach number (2.96 and 3.03 at Mach 0.5, 2.08 and 2.14 at Mach 1), so the
+paper's finding that R_eff depends on the Mach number alone is reproduced. The decelerating
+Mach-1 model agrees independently: R_eff = 0.155 Mpc with the printed a0 (Table 1: 0.19 +-
+0.01). And set 5 run in the 1e8 K medium gives, as means of three realisations, kernel
+(9.9 +- 0.3)e35, arithmetic (7.3 +- 0.6)e35 and harmonic (7.4 +- 0.7)e35 dyne against the paper's
+1.4e36, 1.0e36 and 0.6e36: all three within the stated 30 % (kernel and arithmetic only just:
+-29 % and -27 %).
 
 So spf's numbers favour another resolution of the paper's inconsistency than DESIGN.md's: a0 =
 1e-9 cm as printed, with set 5 run in the 1e8 K medium (1529 km/s). Under that reading spf
@@ -206,20 +217,27 @@ runs set 5 in 1e8 K gas. spf cannot prove which reading the authors meant; both 
 Below Mach 0.2 (beyond the paper): at Mach 0.1 R_eff/h_ij (printed a0) is 9.2, above eq. 4's
 7.6; there is no plateau, the rise steepens.
 
-Symmetrisation (set 5). spf reproduces the order kernel > arithmetic > geometric > harmonic;
-geometric lies between arithmetic and harmonic as the paper predicted without running it. The
-spread is smaller than the paper's: kernel/harmonic 1.44 (paper 2.4), kernel/arithmetic 1.24
-(paper 1.4). The drags scale as h_ij^0.6, not h_ij^2.
+Symmetrisation (set 5, three realisations each). Only the first step of the paper's order is
+resolved: the kernel-averaged drag is 1.31 times the arithmetic one in 1e7 K gas (3.2 standard
+errors; 1.37 and 4.0 in 1e8 K gas; paper 1.4). Arithmetic, geometric and harmonic agree within
+a fraction of a standard error (1e7 K: 7.8, 7.7, 7.6 e34 dyne; 1e8 K: 7.3, 7.8, 7.4 e35 dyne),
+so the order check FAILS and kernel/harmonic is 1.34 (paper 2.4). Geometric is not outside the
+arithmetic-harmonic interval, as the paper predicted without running it, but the interval is
+empty of information. Seed 0 alone showed kernel > arithmetic > geometric > harmonic; the
+other seeds reorder the last three. h_ij differs by 1.26x between arithmetic and harmonic, so
+a drag ~ h_ij^2 (the paper's cross-section picture) would give them a ratio of 1.6; spf
+measures 1.02 +- 0.13 (1e7 K).
 
 Set 6 (Mach 1/3, 1e7 K; the paper does not say which). The set-6 repulsion spreads the clump to
 r_half = 36 kpc and its cross-section (union of 2 h_ij disks) grows by 1.55 (paper 1.6). But the
 extended clump's drag is 1.4 times the compact one's (paper: 0.7), so spf does not reproduce
 "a compact core doubles the drag": in spf the drag follows the cross-section.
 
-Remoras. spf finds none at Mach 1/3 (paper: 44) with the stated criterion (within 3 h_ij, moving
-within 25 % of V of the clump at five samples over the last 20 % of the run). The flow figure
-shows slow hot particles inside 2 h_clump and the correlation function an excess at ~80 kpc,
-but no co-moving shell at 2 h_ij.
+Remoras. spf finds none in the fixed-velocity Mach 1/3 runs (the paper's 44 are from its
+decelerating runs, judged in drag_decelerating) with the stated criterion (within 3 h_ij, moving
+within 25 % of the clump's speed of it at five samples over the last 20 % of the run). The flow
+figure shows slow hot particles inside 2 h_clump and the correlation function an excess at ~80
+kpc, but no co-moving shell at 2 h_ij.
 
 The clump. With the paper's recipe (100 particles placed at random inside 72 kpc, relaxed in
 isolation) and the Thomas & Couchman gradient the clump settles to r_half = 5 kpc, well inside
