@@ -146,15 +146,21 @@ def _timestep(state, forces, acceleration_factor, dt_max):
     return dt
 
 
-def _step(state, forces, constraints, dt, adiabatic):
+def _kick(state, constraints, half, adiabatic):
+    """Half a kick of v (and u) from the current accelerations, then the constraints."""
     p = state.particles
-    half = 0.5 * dt
     p.velocity += half * state.acceleration
     if adiabatic:
         p.internal_energy += half * state.dudt
         np.maximum(p.internal_energy, 0.0, out=p.internal_energy)
     for c in constraints:
         c.constrain(state, p.velocity, half, True)
+
+
+def _step(state, forces, constraints, dt, adiabatic):
+    p = state.particles
+    half = 0.5 * dt
+    _kick(state, constraints, half, adiabatic)
     p.position += dt * p.velocity
     wrap_positions(p.position, state.box)
     predicted_velocity = p.velocity + half * state.acceleration
@@ -165,12 +171,7 @@ def _step(state, forces, constraints, dt, adiabatic):
     else:
         predicted_u = p.internal_energy
     _compute_forces(state, forces, predicted_velocity, predicted_u)
-    p.velocity += half * state.acceleration
-    if adiabatic:
-        p.internal_energy += half * state.dudt
-        np.maximum(p.internal_energy, 0.0, out=p.internal_energy)
-    for c in constraints:
-        c.constrain(state, p.velocity, half, True)
+    _kick(state, constraints, half, adiabatic)
     state.time += dt
     state.step += 1
 
