@@ -24,6 +24,7 @@ NAME = "drag_decelerating"
 DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper sets 2 and 3)"
 
 MACH_LABELS = {1.0 / 3.0: "1/3", 1.0: "1", 2.0: "2"}
+REALISATION_SEEDS = (1, 2)  # glass and clump seeds beside 0: three realisations of each x1 model
 REMORAS = {"1/3": paper.REMORAS_MACH_THIRD, "1": paper.REMORAS_MACH_1, "2": paper.REMORAS_MACH_2}
 REMORA_COUNT_TOLERANCE = 0.5  # the paper gives neither an error nor its capture criterion:
 # a count within a factor ~2 of 44 shows the same shell
@@ -215,6 +216,13 @@ def _cases():
             base = {"temperature_k": temperature, "velocity_kms": velocity}
             cases[f"set2 M={label} n x{factor}"] = {**base, "number_density_factor": factor}
             cases[f"set3 M={label} rho x{factor}"] = {**base, "mass_density_factor": factor}
+    # Independent realisations of the x1 models (glass and clump seeds 1 and 2): their scatter
+    # is our realisation error on every fitted R_eff (issue 5, "where affordable").
+    for seed in REALISATION_SEEDS:
+        for label, temperature, velocity in models:
+            cases[f"M={label} x1 seed={seed}"] = {"temperature_k": temperature,
+                                                  "velocity_kms": velocity,
+                                                  "glass_seed": seed, "clump_seed": seed}
     return cases
 
 

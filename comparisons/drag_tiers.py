@@ -228,16 +228,50 @@ def _table_rows_of(case):
     return [paper.table_row(1, label, 1), paper.table_row(2, label, 1)]
 
 
+def base_case(case):
+    """The case name without its " seed=k" realisation suffix."""
+    return case.rsplit(" seed=", 1)[0]
+
+
+def realisation_groups(summaries):
+    """{base case: [summary of each realisation]}, seed 0 first."""
+    groups = {}
+    for s in sorted(summaries, key=lambda s: realisation_seed(s["case"])):
+        groups.setdefault(base_case(s["case"]), []).append(s)
+    return groups
+
+
+def pooled_radius_scatter(summaries, check="R_eff (printed a0)"):
+    """(relative standard deviation of one fitted R_eff, degrees of freedom), pooled over the
+    decelerating models run in more than one realisation; (nan, 0) when none was."""
+    squares, dof = 0.0, 0
+    for group in realisation_groups(summaries).values():
+        if len(group) > 1:
+            radii = np.array([measured(s, check)[0] for s in group])
+            squares += float(np.sum((radii / radii.mean() - 1.0) ** 2))
+            dof += len(radii) - 1
+    return (float(np.sqrt(squares / dof)), dof) if dof else (float("nan"), 0)
+
+
 def printed_a0_table_rows(summaries):
     """Tables 1 and 2 again with the printed a0 = 1e-9 cm (shown for the erratum), from the
-    stored R_eff (printed a0) and smoothing lengths of each run."""
+    stored R_eff (printed a0) and smoothing lengths of each run. A model run in several
+    realisations enters once, with its mean R_eff; our error is the fit's plus, when
+    realisations exist, their pooled scatter (divided by sqrt(n) for a mean of n)."""
     rows = []
-    for s in summaries:
-        r_eff, r_err = measured(s, "R_eff (printed a0)")
+    scatter, _ = pooled_radius_scatter(summaries)
+    for case, group in realisation_groups(summaries).items():
+        s = group[0]
+        radii = [measured(g, "R_eff (printed a0)") for g in group]
+        r_eff = float(np.mean([r for r, _ in radii]))
+        r_err = float(np.mean([e for _, e in radii]))
+        if np.isfinite(scatter):
+            r_err = float(np.hypot(r_err, scatter * r_eff / np.sqrt(len(group))))
         h = {name: measured(s, name)[0] for name in ("h_clump", "h_hot", "h_ij")}
-        for row in _table_rows_of(s["case"]):
+        for row in _table_rows_of(case):
             where = (f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}; "
-                     "printed a0, shown for the erratum")
+                     "printed a0, shown for the erratum"
+                     + (f"; mean of {len(group)} realisations" if len(group) > 1 else ""))
             for name, key, scale in (("R_eff [Mpc]", "r_eff_mpc", 1.0),
                                      ("R_eff / h_clump", "r_eff_over_h_clump", h["h_clump"]),
                                      ("R_eff / h_hot", "r_eff_over_h_hot", h["h_hot"]),
@@ -245,7 +279,7 @@ def printed_a0_table_rows(summaries):
                 value, error = getattr(row, key)
                 rows.append(dataclass_replace(checks.absolute(
                     f"{name} vs Table {row.table} (printed a0)", r_eff / scale, value,
-                    float(np.hypot(error, r_err / scale)), "", where), case=s["case"]))
+                    float(np.hypot(error, r_err / scale)), "", where), case=case))
     return rows
 
 
@@ -254,7 +288,13 @@ def decelerating_tier_checks(summaries):
     for arithmetic averaging)."""
     from reference import drag as drag_law
 
-    rows = printed_a0_table_rows(summaries)
+    rows = []
+    scatter, dof = pooled_radius_scatter(summaries)
+    if dof:
+        rows.append(checks.info("realisation scatter of one fitted R_eff (printed a0, relative)",
+                                scatter, "", f"std over glass/clump seeds of the x1 models, "
+                                f"pooled, {dof} degrees of freedom; added to the table rows"))
+    rows += printed_a0_table_rows(summaries)
     found = {s["case"]: s for s in summaries}
     for label in ("1/3", "1", "2"):
         cases = [(1, f"M={label} x1")] + [(f, f"set3 M={label} rho x{f}") for f in (2, 5)]
@@ -318,6 +358,8 @@ def tables_side_by_side(summaries):
                   "| paper R_eff/h_ij | spf R_eff/h_ij, printed a0 | spf h_clump, h_hot, h_ij [kpc] |",
                   "|---|---|---|---|---|---|---|---|"]
         for s in summaries:
+            if realisation_seed(s["case"]):
+                continue  # the table shows seed 0; the realisations enter the checks
             for row in _table_rows_of(s["case"]):
                 if row.table != table:
                     continue

@@ -151,3 +151,26 @@ def test_symmetrisation_order_needs_significance_once_realised():
     single = [_summary(f"set5 {name}", drags[0]) for name, drags in values.items()]
     rows = {r.check: r for r in drag_tiers.fixed_velocity_tier_checks(single)}
     assert next(r for name, r in rows.items() if "order kernel" in name).passed  # means only
+
+
+def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
+    from comparisons import drag_tiers
+
+    def run(case, radius):
+        rows = [{"check": "R_eff (printed a0)", "measured": radius, "tolerance": 0.001}]
+        rows += [{"check": name, "measured": 0.1, "tolerance": float("nan")}
+                 for name in ("h_clump", "h_hot", "h_ij")]
+        return {"case": case, "checks": rows}
+
+    summaries = [run("M=1 x1", 0.18), run("M=1 x1 seed=1", 0.20), run("M=1 x1 seed=2", 0.22),
+                 run("set2 M=1 n x2", 0.15)]
+    scatter, dof = drag_tiers.pooled_radius_scatter(summaries)
+    assert dof == 2 and np.isclose(scatter, 0.1)
+    rows = drag_tiers.printed_a0_table_rows(summaries)
+    x1 = [r for r in rows if r.case == "M=1 x1" and r.check.startswith("R_eff [Mpc]")]
+    assert len(x1) == 2  # Tables 1 and 2, once each, not once per realisation
+    assert np.isclose(x1[0].measured, 0.20)
+    x2 = next(r for r in rows if r.case == "set2 M=1 n x2" and r.check.startswith("R_eff [Mpc]"))
+    paper_error = 0.01  # Table 1, Mach 1, x2
+    assert np.isclose(x2.tolerance, np.hypot(paper_error, np.hypot(0.001, 0.1 * 0.15)))
+    assert "seed" not in drag_tiers.tables_side_by_side(summaries)
