@@ -139,6 +139,7 @@ def fixed_velocity_tier_checks(summaries):
                                     f"{mach:.2g}, T = {temperature:.0e} K", ratio, "",
                                     "issue 5: plateau below Mach 0.2? eq. 4 gives "
                                     f"{2.4 * mach ** -0.5:.2f}", error))
+    rows += _velocity_exponent_rows(summaries)
     for temperature, variants in sorted(set5_drags(summaries).items()):
         rows += _set5_rows({name: realisation_mean(runs) for name, runs in variants.items()},
                            f"set 5 (T = {temperature:.0e} K)")
@@ -155,6 +156,26 @@ def fixed_velocity_tier_checks(summaries):
             measured(extended, "cross-section")[0] / measured(compact, "cross-section")[0],
             paper.SET6_CROSS_SECTION_RATIO.value, RATIO_RELATIVE_TOLERANCE, "",
             paper.SET6_CROSS_SECTION_RATIO.citation))
+    return rows
+
+
+def _velocity_exponent_rows(summaries):
+    """Beyond the paper: the exponent n of F ~ V^n over set 1, per medium, in the subsonic and
+    the transonic-supersonic ranges (a quadratic drag law with a fixed area has n = 2)."""
+    rows = []
+    runs = {}
+    for s in by_case(summaries, "set1").values():
+        runs.setdefault(measured(s, "T_hot")[0], []).append(
+            (measured(s, "Mach")[0], measured(s, "V")[0], measured(s, "drag")[0]))
+    for temperature, points in sorted(runs.items()):
+        points = np.array(points)
+        for lo, hi in ((0.15, 0.6), (0.9, 2.1)):
+            use = (points[:, 0] > lo) & (points[:, 0] < hi)
+            if use.sum() >= 2:
+                slope = np.polyfit(np.log(points[use, 1]), np.log(points[use, 2]), 1)[0]
+                rows.append(checks.info(
+                    f"beyond the paper: n of F ~ V^n, Mach {lo:g}-{hi:g}, T = {temperature:.0e} K",
+                    slope, "", f"least squares over {int(use.sum())} set-1 drags"))
     return rows
 
 
