@@ -214,8 +214,11 @@ So spf's numbers favour another resolution of the paper's inconsistency than DES
 agrees with eq. 4, Table 1 and the three set-5 drags at once (not with their spread, below). The full tier therefore also
 runs set 5 in 1e8 K gas. spf cannot prove which reading the authors meant; both are shown.
 
-Below Mach 0.2 (beyond the paper): at Mach 0.1 R_eff/h_ij (printed a0) is 9.2, above eq. 4's
-7.6; there is no plateau, the rise steepens.
+Below Mach 0.2 (beyond the paper): at Mach 0.1 R_eff/h_ij (printed a0) is 9.2 (1e7 K) and 8.2
+(1e8 K), above eq. 4's 7.6; there is no plateau, the rise steepens. The drags themselves show
+why: below Mach 0.6 they grow as V^0.64 in both media, above Mach 0.9 as V^1.6-1.7. A drag
+nearly linear in V, read through a quadratic drag law, needs an effective radius growing as
+the speed falls.
 
 Symmetrisation (set 5, three realisations each). Only the first step of the paper's order is
 resolved: the kernel-averaged drag is 1.31 times the arithmetic one in 1e7 K gas (3.2 standard
