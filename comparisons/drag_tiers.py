@@ -307,8 +307,6 @@ def printed_a0_table_rows(summaries):
 def decelerating_tier_checks(summaries):
     """Tables 1-2 with the printed a0, and set 3's exponent of drag against rho_hot (paper: ~1/3
     for arithmetic averaging)."""
-    from reference import drag as drag_law
-
     rows = []
     scatter, dof = pooled_radius_scatter(summaries)
     if dof:
@@ -316,26 +314,83 @@ def decelerating_tier_checks(summaries):
                                 scatter, "", f"std over glass/clump seeds of the x1 models, "
                                 f"pooled, {dof} degrees of freedom; added to the table rows"))
     rows += printed_a0_table_rows(summaries)
-    found = {s["case"]: s for s in summaries}
+    rows += _density_exponent_rows(summaries)
+    return rows
+
+
+def density_exponent(radii_mpc, errors_mpc, factors, velocity_kms, temperature_k, a0):
+    """Exponent of the drag F_D(R_eff, V) (eq. 1) against rho_hot = factor x 2e-28 g/cm^3: the
+    least-squares slope of ln F against ln rho, and its 1-sigma error from the R_eff errors,
+    propagated linearly (d ln F / d ln R by a centred difference)."""
+    from reference import drag as drag_law
+
+    rho = paper.HOT_DENSITY.value * np.asarray(factors, dtype=float)
+    radii = np.asarray(radii_mpc, dtype=float) * drag_law.MEGAPARSEC
+    v = velocity_kms * 1e5
+
+    def log_force(scale):
+        return np.log([drag_law.drag_force(r * scale, v, d, temperature_k, particle_diameter=a0)
+                       for r, d in zip(radii, rho)])
+
+    x = np.log(rho)
+    weights = (x - x.mean()) / np.sum((x - x.mean()) ** 2)
+    slope = float(weights @ log_force(1.0))
+    d_log_f = (log_force(1.001) - log_force(1.0 / 1.001)) / (2.0 * np.log(1.001))
+    relative = np.asarray(errors_mpc, dtype=float) / np.asarray(radii_mpc, dtype=float)
+    return slope, float(np.sqrt(np.sum((weights * d_log_f * relative) ** 2)))
+
+
+def _density_exponent_rows(summaries):
+    """Set 3's exponent of drag against rho_hot (x1, x2, x5 at fixed particle mass), from spf's
+    fitted R_eff, against the paper's "~1/3" and against the exponent the paper's own Table 2
+    gives by the same computation, for each a0."""
+    from reference import drag as drag_law
+
+    groups = realisation_groups(summaries)
+    rows = []
     for label in ("1/3", "1", "2"):
-        cases = [(1, f"M={label} x1")] + [(f, f"set3 M={label} rho x{f}") for f in (2, 5)]
-        cases = [(factor, case) for factor, case in cases if case in found]
-        if len(cases) < 2:
+        names = [(1, f"M={label} x1")] + [(f, f"set3 M={label} rho x{f}") for f in (2, 5)]
+        names = [(factor, name) for factor, name in names if name in groups]
+        if len(names) < 2:
             continue
-        rho, force = [], []
-        for factor, case in cases:
-            r_eff = measured(found[case], "R_eff")[0] * drag_law.MEGAPARSEC
-            v = measured(found[case], "V")[0] * 1e5
-            temperature = measured(found[case], "T_hot")[0]
-            density = 2e-28 * factor
-            rho.append(density)
-            force.append(drag_law.drag_force(r_eff, v, density, temperature))
-        slope = np.polyfit(np.log(rho), np.log(force), 1)[0]
-        factors = ", ".join(f"x{factor}" for factor, _ in cases)
-        rows.append(checks.absolute(f"set 3: exponent of drag vs rho_hot, Mach {label} ({factors})",
-                                    slope, paper.DRAG_DENSITY_EXPONENT_ARITHMETIC.value,
-                                    DENSITY_EXPONENT_TOLERANCE, "",
-                                    paper.DRAG_DENSITY_EXPONENT_ARITHMETIC.citation))
+        factors = [factor for factor, _ in names]
+        first = groups[names[0][1]][0]
+        v, temperature = measured(first, "V")[0], measured(first, "T_hot")[0]
+        listed = ", ".join(f"x{factor}" for factor in factors)
+        for check, a0, note in (("R_eff", drag_law.A0_SELF_CONSISTENT, "a0 = 1e-10 cm"),
+                                ("R_eff (printed a0)", drag_law.A0_PRINTED, "printed a0")):
+            scatter, _ = pooled_radius_scatter(summaries, check)
+            radii, errors = [], []
+            for _, name in names:
+                group = groups[name]
+                values = [measured(g, check) for g in group]
+                r = float(np.mean([value for value, _ in values]))
+                e = float(np.mean([error for _, error in values]))
+                if np.isfinite(scatter):
+                    e = float(np.hypot(e, scatter * r / np.sqrt(len(group))))
+                radii.append(r)
+                errors.append(e)
+            ours, our_error = density_exponent(radii, errors, factors, v, temperature, a0)
+            # The paper's relative R_eff errors from its R_eff/h_clump column (h_clump = h_min
+            # in every set-3 run): the R_eff column's printed +- 0.1 Mpc (see reference
+            # tittley2001 _T2_NOTE) would allow any exponent.
+            table = [paper.table_row(2, label, factor) for factor in factors]
+            theirs, their_error = density_exponent(
+                [t.r_eff_mpc[0] for t in table],
+                [t.r_eff_mpc[0] * t.r_eff_over_h_clump[1] / t.r_eff_over_h_clump[0]
+                 for t in table], factors, v, temperature, a0)
+            name = f"set 3: exponent of drag vs rho_hot, Mach {label} ({listed}), {note}"
+            if a0 == drag_law.A0_SELF_CONSISTENT:
+                rows.append(checks.absolute(name + ", vs the paper's ~1/3", ours,
+                                            paper.DRAG_DENSITY_EXPONENT_ARITHMETIC.value,
+                                            DENSITY_EXPONENT_TOLERANCE, "",
+                                            paper.DRAG_DENSITY_EXPONENT_ARITHMETIC.citation))
+            rows.append(checks.absolute(
+                name + ", vs the paper's Table 2 by the same computation", ours, theirs,
+                float(np.hypot(our_error, their_error)), "",
+                f"Tittley+2001 Table 2 R_eff through eq. 1 ({note}), its errors from the "
+                "R_eff/h_clump column; combined error"
+                + ("" if a0 == drag_law.A0_SELF_CONSISTENT else "; shown for the erratum")))
     return rows
 
 

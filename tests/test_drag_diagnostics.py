@@ -174,3 +174,21 @@ def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
     paper_error = 0.01  # Table 1, Mach 1, x2
     assert np.isclose(x2.tolerance, np.hypot(paper_error, np.hypot(0.001, 0.1 * 0.15)))
     assert "seed" not in drag_tiers.tables_side_by_side(summaries)
+
+
+def test_density_exponent_is_the_log_log_slope_of_the_drag_law():
+    from comparisons import drag_tiers
+    from reference import drag as drag_law
+
+    factors, radii = (1, 2, 5), np.array([0.20, 0.16, 0.12])
+    rho = 2e-28 * np.array(factors)
+    forces = [drag_law.drag_force(r * drag_law.MEGAPARSEC, 5e7, d, 1e7) for r, d in zip(radii, rho)]
+    slope, error = drag_tiers.density_exponent(radii, 0.0 * radii, factors, 500.0, 1e7,
+                                               drag_law.A0_SELF_CONSISTENT)
+    assert np.isclose(slope, np.polyfit(np.log(rho), np.log(forces), 1)[0], rtol=1e-12)
+    assert error == 0.0
+    _, half = drag_tiers.density_exponent(radii, 0.01 * radii, factors, 500.0, 1e7,
+                                          drag_law.A0_SELF_CONSISTENT)
+    _, full = drag_tiers.density_exponent(radii, 0.02 * radii, factors, 500.0, 1e7,
+                                          drag_law.A0_SELF_CONSISTENT)
+    assert half > 0 and np.isclose(full, 2 * half)  # linear propagation
