@@ -11,7 +11,7 @@ A measured value that is NaN never passes (except as info).
 """
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 KINDS = ("upper_bound", "absolute", "relative", "lower_bound", "info")
 
@@ -72,3 +72,10 @@ def relative(check, measured, expected, tolerance, units, reference):
 def info(check, measured, units, reference, error=float("nan"), expected=float("nan")):
     """A measured value for the record (always 'passes'); error goes in the tolerance column."""
     return Check(check, float(measured), expected, error, units, reference, "info")
+
+
+def unjudged(check, why):
+    """The same row kept for the record as 'info' (it no longer passes or fails), with why."""
+    if check.kind == "info":
+        return check
+    return replace(check, kind="info", reference=f"{check.reference}; not judged: {why}")

@@ -117,21 +117,25 @@ def remoras_of_run(result, p, h_ij):
 
 def shell_peak(r, xi, r_min, r_max):
     """The highest peak of 1 + xi(r) with r_min <= r <= r_max: (radius, 1 + xi there, full
-    width at half maximum of 1 + xi about it, in r's units). Bins are those of ``r``."""
+    width at half maximum of the excess xi about it, in r's units). The half-maximum crossings
+    are interpolated linearly between bins; a peak one bin wide has the width of the bins it
+    spans by that interpolation."""
     pick = np.flatnonzero((r >= r_min) & (r <= r_max))
     if not len(pick):
         return float("nan"), float("nan"), float("nan")
     top = pick[np.argmax(xi[pick])]
-    height = 1.0 + xi[top]
-    half = 0.5 * height
-    lo = top
-    while lo > 0 and 1.0 + xi[lo - 1] > half:
-        lo -= 1
-    hi = top
-    while hi < len(r) - 1 and 1.0 + xi[hi + 1] > half:
-        hi += 1
-    spacing = float(np.median(np.diff(r))) if len(r) > 1 else 0.0
-    return float(r[top]), float(height), float(r[hi] - r[lo] + spacing)
+    half = 0.5 * xi[top]
+
+    def crossing(step):
+        k = top
+        while 0 <= k + step < len(r) and xi[k + step] > half:
+            k += step
+        if not 0 <= k + step < len(r):
+            return float(r[k])
+        inner, outer = xi[k], xi[k + step]
+        return float(r[k] + (r[k + step] - r[k]) * (inner - half) / (inner - outer))
+
+    return float(r[top]), float(1.0 + xi[top]), crossing(1) - crossing(-1)
 
 
 def correlation_about(points, centres, box, bins, density):

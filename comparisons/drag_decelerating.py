@@ -4,9 +4,10 @@ Tittley et al. 2001 sets 2 and 3 (sec. 5.1.2-5.1.3): R_eff is fitted to the clum
 integrating dV/dt = -F_D(V, R_eff)/M (eq. 1, reference.drag.fit_effective_radius), with the
 self-consistent a0 (the printed a0 alongside); the measured h_clump, h_hot and h_ij give the
 Tables 1 and 2 columns, compared row by row with the paper's. Remoras (sec. 5.2.1: 44 in the
-Mach 1/3 run, none at Mach 1 and 2; criterion in drag_setup.DragParams) and the shell of the
-hot-about-clump correlation function (Fig. 6: just beyond 2 h_ij, 100x overabundant, ~10 kpc
-wide) are measured in the final state and compared for the x1 models, which Figs. 4-6 show.
+Mach 1/3 run, none at Mach 1 and 2; criterion in drag_setup.DragParams, applied at five
+samples over the last 20 % of the run) and the shell of the hot-about-clump correlation function
+in the final state (Fig. 6: just beyond 2 h_ij, 100x overabundant, ~10 kpc wide) are measured in
+every run and judged, in the tier checks, for the x1 models, which Figs. 4-6 show.
 """
 
 from dataclasses import dataclass
@@ -25,13 +26,7 @@ DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper 
 
 MACH_LABELS = {1.0 / 3.0: "1/3", 1.0: "1", 2.0: "2"}
 REALISATION_SEEDS = (1, 2)  # glass and clump seeds beside 0: three realisations of each x1 model
-REMORAS = {"1/3": paper.REMORAS_MACH_THIRD, "1": paper.REMORAS_MACH_1, "2": paper.REMORAS_MACH_2}
-REMORA_COUNT_TOLERANCE = 0.5  # the paper gives neither an error nor its capture criterion:
-# a count within a factor ~2 of 44 shows the same shell
-REMORA_NONE_LIMIT = 2  # "none": up to 2 hot particles co-moving by chance are not a shell
 SHELL_SEARCH_HIJ = (1.0, 4.0)  # the shell peak is looked for between h_ij and 4 h_ij
-SHELL_POSITION_TOLERANCE = 0.25  # "just beyond 2 h_ij": the paper's own 2 h_ij is 70-137 kpc
-SHELL_LOG_OVERABUNDANCE_TOLERANCE = 0.5  # "2 orders of magnitude": within a factor ~3 of 100
 
 
 @dataclass(frozen=True)
@@ -40,6 +35,7 @@ class Params(setup.DragParams):
 
 
 initial_conditions = setup.initial_conditions
+case_is_judged = setup.case_is_judged
 
 
 def physics(p):
@@ -147,14 +143,15 @@ def metrics(result, p):
                     f"{SHELL_SEARCH_HIJ[1]:g} h_ij, final state"),
         checks.info("correlation shell: radius / 2 h_ij", s["shell_radius_kpc"] * setup.KPC /
                     (2.0 * s["h_ij_mpc"]), "", "peak bin"),
+        checks.info("correlation shell: radius", s["shell_radius_kpc"], "kpc", "peak bin"),
         checks.info("correlation shell: width", s["shell_width_kpc"], "kpc",
-                    "full width at half maximum of 1 + xi"),
+                    "full width at half maximum of the excess xi, interpolated"),
         checks.info("correlation shell: hot particles a uniform medium puts in the peak bin",
                     s["shell_uniform_count"], "particles",
                     "Poisson context: with ~1 expected, a peak 1 + xi of a few is noise"),
     ]
-    rows += _paper_remora_and_shell_rows(s, p) or [
-        checks.info("remoras", s["remoras"], "particles", "criterion: drag_setup.DragParams")]
+    rows.append(checks.info("remoras", s["remoras"], "particles",
+                            "criterion: drag_setup.DragParams; judged in the tier checks"))
     for row in table_rows(p):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
         for name, key, ours, our_error in (
@@ -169,38 +166,6 @@ def metrics(result, p):
             rows.append(checks.absolute(f"{name} vs Table {row.table}", ours, value,
                                         float(np.hypot(error, our_error)), "",
                                         f"{where}; combined error"))
-    return rows
-
-
-def _paper_remora_and_shell_rows(s, p):
-    """Remora count against sec. 5.2.1 (x1 models at the paper's Mach numbers), and at Mach 1/3
-    the correlation shell against Fig. 6."""
-    label = mach_label(p)
-    if label is None or p.number_density_factor != 1 or p.mass_density_factor != 1:
-        return []
-    expected = REMORAS[label]
-    where = f"Tittley+2001 {expected.citation}, Mach {label}"
-    if expected.value > 0:
-        rows = [checks.relative("remoras", s["remoras"], expected.value, REMORA_COUNT_TOLERANCE,
-                                "particles", where)]
-    else:
-        rows = [checks.upper_bound("remoras", s["remoras"], REMORA_NONE_LIMIT, "particles",
-                                   where + " ('none')")]
-    if label == "1/3":
-        rows += [
-            checks.relative("correlation shell radius / 2 h_ij", s["shell_radius_kpc"] *
-                            setup.KPC / (2.0 * s["h_ij_mpc"]), 1.0, SHELL_POSITION_TOLERANCE,
-                            "", f"Tittley+2001 {paper.SHELL_RADIUS.citation} ('just beyond "
-                            "2h_ij')"),
-            checks.absolute("correlation shell: log10 of the overabundance",
-                            np.log10(max(s["shell_one_plus_xi"], 1e-30)),
-                            np.log10(paper.SHELL_OVERABUNDANCE.value),
-                            SHELL_LOG_OVERABUNDANCE_TOLERANCE, "",
-                            f"Tittley+2001 {paper.SHELL_OVERABUNDANCE.citation}"),
-            checks.info("correlation shell width (paper)", s["shell_width_kpc"], "kpc",
-                        f"Tittley+2001 {paper.SHELL_WIDTH.citation}: 10 kpc; not judged, "
-                        "our bins are 4 kpc", expected=paper.SHELL_WIDTH.value),
-        ]
     return rows
 
 

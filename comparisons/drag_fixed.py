@@ -33,6 +33,7 @@ class Params(setup.DragParams):
 
 
 initial_conditions = setup.initial_conditions
+case_is_judged = setup.case_is_judged
 
 
 def physics(p):

@@ -164,6 +164,13 @@ def measurements():
     return [GroupForce(CLUMP, "hydro", name="drag"), GroupMotion(CLUMP, name="clump")]
 
 
+def case_is_judged(overrides):
+    """Cases on other glass/clump seeds are extra realisations: they feed the tier checks'
+    scatter and means, and their own rows are not judged (spf verify's hook)."""
+    return (int(overrides.get("glass_seed", 0)) == 0
+            and int(overrides.get("clump_seed", 0)) == 0)
+
+
 def sample_times(p):
     """Times of the remora samples: evenly over the last remora_dwell_fraction of the run."""
     start = (1.0 - p.remora_dwell_fraction) * p.t_end

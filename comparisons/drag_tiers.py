@@ -16,8 +16,15 @@ from . import checks
 SET5_DRAG_RELATIVE_TOLERANCE = 0.3  # paper drags carry no error; its R_eff errors (5-10 %,
 # Table 1) imply 10-20 % on a drag, plus our realisation scatter: 30 % stated up front
 RATIO_RELATIVE_TOLERANCE = 0.2  # ratios of two such drags: their rounding (2.33 vs 2.4) and ours
-ORDER_SIGNIFICANCE = 1.0  # a step in the symmetrisation order counts when it exceeds one
-# standard error of the realisation means (a weaker difference is not a measured order)
+ORDER_SIGNIFICANCE = 2.0  # a step in the symmetrisation order counts when it exceeds two
+# standard errors of the difference (~98 % one-sided); a weaker difference is not a measured order
+OUTSIDE_SIGNIFICANCE = 1.0  # "between": not outside the interval by more than one standard error
+REMORA_COUNT_FACTOR = 2.0  # the paper gives neither an error nor its capture criterion: a count
+# within a factor 2 of 44 (22-88) shows the same shell
+REMORA_NONE_LIMIT = 2  # "none": up to 2 hot particles co-moving by chance are not a shell
+SHELL_POSITION_TOLERANCE = 0.25  # "just beyond 2 h_ij"; the paper's own figures put 2 h_ij at
+# 70-137 kpc (reference tittley2001 SHELL_RADIUS)
+SHELL_LOG_OVERABUNDANCE_TOLERANCE = 0.5  # "2 orders of magnitude": within a factor ~3 of 100
 DENSITY_EXPONENT_TOLERANCE = 0.15  # the paper writes "~1/3"; 0.15 absolute separates 1/3 from 2/3
 
 
@@ -54,35 +61,52 @@ def set5_drags(summaries):
     return drags
 
 
-def realisation_mean(runs):
-    """(mean drag, its error, n, scatter of one run): with one run, its block error stands
-    for both; with several independent realisations the scatter is their standard deviation
-    and the mean's error the standard error."""
+def realisation_mean(runs, pooled_scatter=float("nan")):
+    """(mean drag, its error, n, scatter of one run). The scatter of one run is the pooled
+    relative realisation scatter times the mean when there is one (it has many more degrees of
+    freedom than one model's few seeds), else the run's block error; the mean's error is the
+    scatter over sqrt(n)."""
     drags = np.array([drag for _, drag, _ in runs])
-    if len(drags) == 1:
-        return float(drags[0]), float(runs[0][2]), 1, float(runs[0][2])
-    scatter = float(np.std(drags, ddof=1))
-    return float(drags.mean()), scatter / np.sqrt(len(drags)), len(drags), scatter
+    mean = float(drags.mean())
+    if np.isfinite(pooled_scatter):
+        scatter = pooled_scatter * mean
+    else:
+        scatter = float(np.sqrt(np.mean(np.square([error for _, _, error in runs]))))
+    return mean, scatter / np.sqrt(len(drags)), len(drags), scatter
 
 
 def pooled_relative_scatter(summaries):
-    """(relative standard deviation of one drag, degrees of freedom), pooled over every set 5
-    model that has more than one realisation; (nan, 0) when none has."""
-    squares, dof = 0.0, 0
+    """(relative standard deviation of one drag, degrees of freedom, rms relative block error
+    of the same runs), pooled over every set 5 model that has more than one realisation;
+    (nan, 0, nan) when none has. The scatter contains the block (time-average) noise; what the
+    realisations add beyond it is excess_scatter()."""
+    squares, dof, block = 0.0, 0, []
     for variants in set5_drags(summaries).values():
         for runs in variants.values():
             if len(runs) > 1:
                 drags = np.array([drag for _, drag, _ in runs])
                 squares += float(np.sum((drags / drags.mean() - 1.0) ** 2))
                 dof += len(drags) - 1
-    return (float(np.sqrt(squares / dof)), dof) if dof else (float("nan"), 0)
+                block += [error / drag for _, drag, error in runs]
+    if not dof:
+        return float("nan"), 0, float("nan")
+    return float(np.sqrt(squares / dof)), dof, float(np.sqrt(np.mean(np.square(block))))
+
+
+def excess_scatter(scatter, block):
+    """The part of a realisation scatter beyond the block noise it already holds (relative):
+    sqrt(max(0, scatter^2 - block^2)); nan when there are no realisations."""
+    if not np.isfinite(scatter):
+        return float("nan")
+    return float(np.sqrt(max(0.0, scatter ** 2 - block ** 2)))
 
 
 def set1_points(summaries, printed_a0=False, drag_scatter=float("nan")):
     """(mach, R_eff/h_ij, error, T) for every set 1 case; with ``printed_a0`` R_eff is the
     printed-a0 inversion, given the relative error of the self-consistent one. A finite
-    ``drag_scatter`` (relative realisation scatter of one drag) is added to each point's error,
-    carried through the drag law by the run's own d ln R_eff / d ln F."""
+    ``drag_scatter`` (relative realisation scatter of one drag beyond its block error, see
+    excess_scatter) is added to each point's error, carried through the drag law by the run's
+    own d ln R_eff / d ln F."""
     points = []
     for s in by_case(summaries, "set1").values():
         mach, _ = measured(s, "Mach")
@@ -101,7 +125,8 @@ def set1_points(summaries, printed_a0=False, drag_scatter=float("nan")):
 
 
 def fit_eq4(points):
-    """Fit R_eff/h_ij = a M^-1/2 over 0.2 <= M <= 2 (the paper's eq. 4 range): (a, error)."""
+    """Fit R_eff/h_ij = a M^-1/2 over 0.2 <= M <= 2 (the paper's eq. 4 range): (a, error), the
+    error from the points' absolute errors, scaled up when the fit's reduced chi^2 exceeds 1."""
     lo, hi = paper.EQ4_MACH_RANGE
     use = (points[:, 0] >= lo * 0.99) & (points[:, 0] <= hi * 1.01)
     if use.sum() < 2:
@@ -109,25 +134,33 @@ def fit_eq4(points):
     mach, ratio, error = points[use, 0], points[use, 1], points[use, 2]
     sigma = np.where(error > 0, error, np.nan)
     sigma = np.where(np.isfinite(sigma), sigma, np.nanmax(np.r_[sigma, 1e-3]))
-    best, cov = curve_fit(lambda m, a: a * m ** -0.5, mach, ratio, p0=[2.0], sigma=sigma)
-    return float(best[0]), float(np.sqrt(cov[0, 0]))
+    model = lambda m, a: a * m ** -0.5  # noqa: E731
+    best, cov = curve_fit(model, mach, ratio, p0=[2.0], sigma=sigma, absolute_sigma=True)
+    # the points' errors are absolute; if the model misfits them (reduced chi^2 > 1) the error
+    # is scaled up by sqrt(chi^2 / dof), never down (the PDG scale factor)
+    dof = max(int(use.sum()) - 1, 1)
+    chi2 = float(np.sum(((ratio - model(mach, best[0])) / sigma) ** 2))
+    return float(best[0]), float(np.sqrt(cov[0, 0]) * max(1.0, np.sqrt(chi2 / dof)))
 
 
 def fixed_velocity_tier_checks(summaries):
     rows = []
-    scatter, dof = pooled_relative_scatter(summaries)
+    scatter, dof, block = pooled_relative_scatter(summaries)
+    excess = excess_scatter(scatter, block)
     if dof:
         rows.append(checks.info("realisation scatter of one drag (relative)", scatter, "",
                                 f"std of set 5 drags over glass/clump seeds, pooled, {dof} "
-                                "degrees of freedom; added to every set 1 point"))
-    points = set1_points(summaries, drag_scatter=scatter)
+                                f"degrees of freedom; their rms block error is {block:.3f}"))
+        rows.append(checks.info("realisation scatter beyond the block error (relative)", excess,
+                                "", "sqrt(scatter^2 - block^2); added to every set 1 point"))
+    points = set1_points(summaries, drag_scatter=excess)
     if len(points):
         a, a_err = fit_eq4(points)
         rows.append(checks.absolute("set 1: coefficient a of R_eff/h_ij = a M^-1/2", a,
                                     paper.EQ4_COEFFICIENT.value,
                                     float(np.hypot(a_err, paper.EQ4_COEFFICIENT.error)), "",
                                     "Tittley+2001 eq. 4 (2.4 +- 0.2); combined error"))
-        printed = set1_points(summaries, printed_a0=True, drag_scatter=scatter)
+        printed = set1_points(summaries, printed_a0=True, drag_scatter=excess)
         a_p, a_p_err = fit_eq4(printed)
         rows.append(checks.absolute("set 1: coefficient a, printed a0 = 1e-9 cm", a_p,
                                     paper.EQ4_COEFFICIENT.value,
@@ -139,9 +172,10 @@ def fixed_velocity_tier_checks(summaries):
                                     f"{mach:.2g}, T = {temperature:.0e} K", ratio, "",
                                     "issue 5: plateau below Mach 0.2? eq. 4 gives "
                                     f"{2.4 * mach ** -0.5:.2f}", error))
-    rows += _velocity_exponent_rows(summaries)
+    rows += _velocity_exponent_rows(summaries, excess)
     for temperature, variants in sorted(set5_drags(summaries).items()):
-        rows += _set5_rows({name: realisation_mean(runs) for name, runs in variants.items()},
+        rows += _set5_rows({name: realisation_mean(runs, scatter)
+                            for name, runs in variants.items()},
                            f"set 5 (T = {temperature:.0e} K)")
     set6 = by_case(summaries, "set6")
     if {"set6 compact", "set6 extended"} <= set(set6):
@@ -159,23 +193,38 @@ def fixed_velocity_tier_checks(summaries):
     return rows
 
 
-def _velocity_exponent_rows(summaries):
+VELOCITY_EXPONENT_RANGES = ((0.09, 0.6), (0.9, 2.1))  # subsonic (Mach 0.1-0.5), and Mach 1-2
+
+
+def _velocity_exponent_rows(summaries, drag_scatter=float("nan")):
     """Beyond the paper: the exponent n of F ~ V^n over set 1, per medium, in the subsonic and
-    the transonic-supersonic ranges (a quadratic drag law with a fixed area has n = 2)."""
+    the transonic-supersonic ranges (a quadratic drag law with a fixed area has n = 2). A
+    weighted least-squares fit of ln F on ln V (weights: block errors, plus the realisation
+    excess when known), with its error scaled up by sqrt(chi^2/dof) when above 1; at least
+    three drags per fit."""
     rows = []
     runs = {}
     for s in by_case(summaries, "set1").values():
+        drag, error = measured(s, "drag")
+        relative = error / drag
+        if np.isfinite(drag_scatter):
+            relative = float(np.hypot(relative, drag_scatter))
         runs.setdefault(measured(s, "T_hot")[0], []).append(
-            (measured(s, "Mach")[0], measured(s, "V")[0], measured(s, "drag")[0]))
+            (measured(s, "Mach")[0], measured(s, "V")[0], drag, relative))
     for temperature, points in sorted(runs.items()):
         points = np.array(points)
-        for lo, hi in ((0.15, 0.6), (0.9, 2.1)):
+        for lo, hi in VELOCITY_EXPONENT_RANGES:
             use = (points[:, 0] > lo) & (points[:, 0] < hi)
-            if use.sum() >= 2:
-                slope = np.polyfit(np.log(points[use, 1]), np.log(points[use, 2]), 1)[0]
-                rows.append(checks.info(
-                    f"beyond the paper: n of F ~ V^n, Mach {lo:g}-{hi:g}, T = {temperature:.0e} K",
-                    slope, "", f"least squares over {int(use.sum())} set-1 drags"))
+            if use.sum() < 3:
+                continue
+            x, y, sigma = np.log(points[use, 1]), np.log(points[use, 2]), points[use, 3]
+            (slope, intercept), cov = np.polyfit(x, y, 1, w=1.0 / sigma, cov="unscaled")
+            chi2 = float(np.sum(((y - slope * x - intercept) / sigma) ** 2))
+            error = float(np.sqrt(cov[0, 0]) * max(1.0, np.sqrt(chi2 / (use.sum() - 2))))
+            machs = ", ".join(f"{m:.2g}" for m in points[use, 0])
+            rows.append(checks.info(
+                f"beyond the paper: n of F ~ V^n, Mach {machs}, T = {temperature:.0e} K", slope,
+                "", "weighted least squares over the set-1 drags", error))
     return rows
 
 
@@ -187,15 +236,19 @@ def _set5_rows(drags, label):
         if n > 1:
             rows.append(checks.info(f"{label} drag, {name}: mean of {n} realisations", mean,
                                     "dyne", "glass and clump seeds 0.."
-                                    f"{n - 1}; error: standard error (one run's scatter "
-                                    f"{scatter:.2g})", error))
+                                    f"{n - 1}; error: pooled scatter {scatter:.2g} / sqrt({n})",
+                                    error))
+
+    def sigmas(top, bottom):
+        """(F_top - F_bottom) in standard errors of the difference."""
+        return (drags[top][0] - drags[bottom][0]) / float(np.hypot(drags[top][1],
+                                                                   drags[bottom][1]))
+
     for top, bottom in zip(("kernel", "arithmetic", "geometric"),
                            ("arithmetic", "geometric", "harmonic")):
-        if {top, bottom} <= set(drags) and min(drags[top][2], drags[bottom][2]) > 1:
-            gap = drags[top][0] - drags[bottom][0]
+        if {top, bottom} <= set(drags):
             rows.append(checks.info(f"{label}: (F_{top} - F_{bottom}) / its standard error",
-                                    gap / float(np.hypot(drags[top][1], drags[bottom][1])), "",
-                                    "significance of the order, from the realisations"))
+                                    sigmas(top, bottom), "", "significance of the order"))
     expected = {"kernel": paper.SET5_DRAG_KERNEL, "arithmetic": paper.SET5_DRAG_ARITHMETIC,
                 "harmonic": paper.SET5_DRAG_HARMONIC}
     for name, value in expected.items():
@@ -209,30 +262,25 @@ def _set5_rows(drags, label):
             rows.append(checks.relative(f"{label} drag ratio {top} / {bottom}",
                                         drags[top][0] / drags[bottom][0], value.value,
                                         RATIO_RELATIVE_TOLERANCE, "", value.citation))
-    realised = min((n for _, _, n, _ in drags.values()), default=1) > 1
-    margin = ORDER_SIGNIFICANCE if realised else 0.0
-    how = (f" (each step > {ORDER_SIGNIFICANCE:g} standard error of the realisations)"
-           if realised else " (one realisation: means only)")
-
-    def above(top, bottom, by):
-        """top exceeds bottom by more than ``by`` standard errors of their difference."""
-        gap = drags[top][0] - drags[bottom][0]
-        return gap > by * float(np.hypot(drags[top][1], drags[bottom][1])) if realised else gap > 0
-
+    runs = ", ".join(f"{name} x{n}" for name, (_, _, n, _) in drags.items())
     if {"arithmetic", "harmonic", "geometric"} <= set(drags):
-        # "between": not significantly outside [harmonic, arithmetic]
-        inside = above("arithmetic", "geometric", -margin) and above("geometric", "harmonic",
-                                                                     -margin)
-        rows.append(checks.Check(f"{label}: geometric drag between harmonic and arithmetic"
-                                 + (f" (not outside by > {margin:g} standard error)"
-                                    if realised else how),
-                                 float(inside), 1.0, 1.0, "bool",
-                                 "Tittley+2001 sec. 6 (predicted, never run)", "lower_bound"))
+        name = (f"{label}: geometric drag between harmonic and arithmetic (not outside by > "
+                f"{OUTSIDE_SIGNIFICANCE:g} standard error)")
+        inside = (sigmas("arithmetic", "geometric") > -OUTSIDE_SIGNIFICANCE
+                  and sigmas("geometric", "harmonic") > -OUTSIDE_SIGNIFICANCE)
+        where = "Tittley+2001 sec. 6 (predicted, never run)"
+        if sigmas("arithmetic", "harmonic") > ORDER_SIGNIFICANCE:
+            rows.append(checks.Check(name, float(inside), 1.0, 1.0, "bool", where, "lower_bound"))
+        else:  # no interval to lie in: not a test
+            rows.append(checks.info(name, float(inside), "bool", where + "; not judged: "
+                                    "arithmetic and harmonic are not resolved"))
     if {"kernel", "arithmetic", "harmonic"} <= set(drags):
-        ordered = above("kernel", "arithmetic", margin) and above("arithmetic", "harmonic", margin)
-        rows.append(checks.Check(f"{label}: order kernel > arithmetic > harmonic{how}",
-                                 float(ordered), 1.0, 1.0, "bool",
-                                 "Tittley+2001 sec. 5.1.4", "lower_bound"))
+        ordered = (sigmas("kernel", "arithmetic") > ORDER_SIGNIFICANCE
+                   and sigmas("arithmetic", "harmonic") > ORDER_SIGNIFICANCE)
+        rows.append(checks.Check(f"{label}: order kernel > arithmetic > harmonic (each step > "
+                                 f"{ORDER_SIGNIFICANCE:g} standard errors)", float(ordered), 1.0,
+                                 1.0, "bool", f"Tittley+2001 sec. 5.1.4; runs: {runs}",
+                                 "lower_bound"))
     return rows
 
 
@@ -315,6 +363,68 @@ def decelerating_tier_checks(summaries):
                                 f"pooled, {dof} degrees of freedom; added to the table rows"))
     rows += printed_a0_table_rows(summaries)
     rows += _density_exponent_rows(summaries)
+    rows += _remora_and_shell_rows(summaries)
+    return rows
+
+
+def _remora_and_shell_rows(summaries):
+    """Sec. 5.2.1 and Fig. 6 for the x1 models (the runs the paper's Figs. 4-6 show), averaged
+    over their realisations: remoras against 44 at Mach 1/3 and none at Mach 1 and 2 (judged
+    only when the criterion finds remoras at Mach 1/3, else it cannot tell the regimes apart),
+    and at Mach 1/3 the correlation shell (its radius judged only when the shell is real)."""
+    groups = realisation_groups(summaries)
+    expected = {"1/3": paper.REMORAS_MACH_THIRD, "1": paper.REMORAS_MACH_1,
+                "2": paper.REMORAS_MACH_2}
+    counts = {}
+    for label in expected:
+        group = groups.get(f"M={label} x1", [])
+        values = [measured(g, "remoras")[0] for g in group]
+        if group and all(np.isfinite(values)):
+            counts[label] = (float(np.mean(values)), len(values))
+        elif group:
+            return [checks.info("remoras and shell", float("nan"), "", "not measured: the stored "
+                                "x1 runs predate the remora rows (rerun them)")]
+    rows = []
+    third = counts.get("1/3")
+    for label, (count, n) in counts.items():
+        where = f"Tittley+2001 {expected[label].citation}, Mach {label}; mean of {n} realisations"
+        if expected[label].value > 0:
+            rows.append(checks.absolute(
+                f"remoras at Mach {label}: log10 of the count (factor {REMORA_COUNT_FACTOR:g})",
+                np.log10(count) if count > 0 else -np.inf, np.log10(expected[label].value),
+                np.log10(REMORA_COUNT_FACTOR), "", where))
+        elif third is not None and third[0] > REMORA_NONE_LIMIT:
+            rows.append(checks.upper_bound(f"remoras at Mach {label} ('none')", count,
+                                           REMORA_NONE_LIMIT, "particles", where))
+        else:
+            rows.append(checks.info(f"remoras at Mach {label} ('none')", count, "particles",
+                                    where + "; not judged: the criterion finds none at Mach "
+                                    "1/3 either"))
+    group = groups.get("M=1/3 x1", [])
+    peaks = [measured(g, "correlation shell: 1 + xi at the peak")[0] for g in group]
+    if group and all(np.isfinite(peaks)):
+        where = f"mean of {len(group)} realisations"
+        log_peak = float(np.mean(np.log10(peaks)))
+        overabundance = checks.absolute(
+            "correlation shell at Mach 1/3: log10 of the overabundance", log_peak,
+            np.log10(paper.SHELL_OVERABUNDANCE.value), SHELL_LOG_OVERABUNDANCE_TOLERANCE, "",
+            f"Tittley+2001 {paper.SHELL_OVERABUNDANCE.citation}; {where}")
+        radius = float(np.mean([measured(g, "correlation shell: radius / 2 h_ij")[0]
+                                for g in group]))
+        radius_kpc = float(np.mean([measured(g, "correlation shell: radius")[0] for g in group]))
+        name = "correlation shell at Mach 1/3: radius / 2 h_ij"
+        cite = (f"Tittley+2001 {paper.SHELL_RADIUS.citation}: 'just beyond 2h_ij' (the printed "
+                f"70 kpc is h_ij: {radius_kpc:.0f} kpc here); {where}")
+        rows.append(overabundance)
+        if overabundance.passed:
+            rows.append(checks.relative(name, radius, 1.0, SHELL_POSITION_TOLERANCE, "", cite))
+        else:
+            rows.append(checks.info(name, radius, "", cite + "; not judged: no shell"))
+        rows.append(checks.info("correlation shell at Mach 1/3: width",
+                                float(np.mean([measured(g, "correlation shell: width")[0]
+                                               for g in group])), "kpc",
+                                f"Tittley+2001 {paper.SHELL_WIDTH.citation}: 10 kpc; not judged "
+                                f"(4 kpc bins); {where}", expected=paper.SHELL_WIDTH.value))
     return rows
 
 
@@ -398,10 +508,12 @@ def figure2(summaries, path):
     """Tittley+2001 Figure 2: R_eff/h_ij against Mach for set 1, with eq. 4 and R_eff = 2 h_ij."""
     import matplotlib.pyplot as plt
 
-    points = set1_points(summaries)
+    scatter, _, block = pooled_relative_scatter(summaries)
+    excess = excess_scatter(scatter, block)
+    points = set1_points(summaries, drag_scatter=excess)
     if not len(points):
         return None
-    printed = set1_points(summaries, printed_a0=True)
+    printed = set1_points(summaries, printed_a0=True, drag_scatter=excess)
     fig, ax = plt.subplots(figsize=(6.5, 4.8))
     for data, fill, a0 in ((points, "full", "1e-10"), (printed, "none", "1e-9 (printed)")):
         for temperature, marker in ((1e7, "o"), (1e8, "s")):

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .checks import Check
+from .checks import Check, unjudged
 from .registry import get_scene, scene_names
 from .runner import params_dict, resolve_params, run_scene
 from spf.snapshot import git_revision
@@ -89,6 +89,12 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                 log(f"[spf verify] {scene.NAME} / {case} ...")
                 _, checks, summary = run_scene(scene, overrides, run_dir, progress=progress,
                                                case=case, write_snapshots=False)
+            # Optional hook: a case that only feeds the tier checks (e.g. an extra realisation)
+            # keeps its rows for the record but does not judge them on its own.
+            if hasattr(scene, "case_is_judged") and not scene.case_is_judged(overrides):
+                checks = [unjudged(c, "one realisation of several, judged in the tier checks")
+                          for c in checks]
+                summary["passed"] = True
             summary["out_dir"] = str(run_dir.relative_to(out))
             summary["overrides"] = dict(overrides)
             summaries.append(summary)

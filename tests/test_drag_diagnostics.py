@@ -122,8 +122,13 @@ def test_realisations_are_averaged_and_their_scatter_pooled():
     assert (mean, n, scatter) == (10.0, 3, 1.0)
     assert np.isclose(error, 1.0 / np.sqrt(3.0))
     assert drag_tiers.realisation_mean(drags[1e7]["kernel"]) == (20.0, 1.0, 1, 1.0)
-    relative, dof = drag_tiers.pooled_relative_scatter(summaries)
+    relative, dof, block = drag_tiers.pooled_relative_scatter(summaries)
     assert dof == 2 and np.isclose(relative, 0.1)  # deviations -0.1, 0, +0.1 over 2 dof
+    assert np.isclose(block, np.sqrt(np.mean(np.square([1 / 9, 1 / 10, 1 / 11]))))
+    assert drag_tiers.excess_scatter(relative, block) == 0.0  # block noise explains the scatter
+    assert np.isclose(drag_tiers.excess_scatter(0.13, 0.05), 0.12)
+    mean, error, _, scatter = drag_tiers.realisation_mean(drags[1e7]["arithmetic"], 0.2)
+    assert np.isclose(scatter, 2.0) and np.isclose(error, 2.0 / np.sqrt(3.0))  # pooled
 
 
 def test_shell_peak_finds_position_height_and_width():
@@ -132,7 +137,7 @@ def test_shell_peak_finds_position_height_and_width():
     xi[r < 40.0] = 500.0  # a higher peak outside the search range is ignored
     radius, height, width = analysis.shell_peak(r, xi, 60.0, 300.0)
     assert radius == 138.0 and np.isclose(height, 100.0)
-    assert abs(width - 10.0) <= 4.0  # within one 4 kpc bin
+    assert abs(width - 10.0) <= 1.5  # interpolated half-maximum crossings on 4 kpc bins
 
 
 def test_symmetrisation_order_needs_significance_once_realised():
@@ -147,10 +152,13 @@ def test_symmetrisation_order_needs_significance_once_realised():
     order = next(r for name, r in rows.items() if "order kernel" in name)
     between = next(r for name, r in rows.items() if "geometric drag between" in name)
     assert not order.passed  # arithmetic > harmonic by 1 with a standard error of ~2.3
-    assert between.passed  # geometric is not significantly outside [harmonic, arithmetic]
+    assert between.kind == "info"  # arithmetic and harmonic unresolved: nothing to lie between
+    # one run each: the block errors (1.0) judge; arithmetic - harmonic = 1 is 0.7 of them
     single = [_summary(f"set5 {name}", drags[0]) for name, drags in values.items()]
     rows = {r.check: r for r in drag_tiers.fixed_velocity_tier_checks(single)}
-    assert next(r for name, r in rows.items() if "order kernel" in name).passed  # means only
+    assert not next(r for name, r in rows.items() if "order kernel" in name).passed
+    between = next(r for name, r in rows.items() if "geometric drag between" in name)
+    assert between.kind == "info"  # no resolved interval: not a test
 
 
 def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
@@ -192,3 +200,31 @@ def test_density_exponent_is_the_log_log_slope_of_the_drag_law():
     _, full = drag_tiers.density_exponent(radii, 0.02 * radii, factors, 500.0, 1e7,
                                           drag_law.A0_SELF_CONSISTENT)
     assert half > 0 and np.isclose(full, 2 * half)  # linear propagation
+
+
+def test_remora_none_is_judged_only_when_the_criterion_can_find_remoras():
+    from comparisons import drag_tiers
+
+    def run(case, remoras, peak=3.0):
+        names = {"remoras": remoras, "correlation shell: 1 + xi at the peak": peak,
+                 "correlation shell: radius / 2 h_ij": 1.1, "correlation shell: radius": 140.0,
+                 "correlation shell: width": 10.0}
+        return {"case": case, "checks": [{"check": k, "measured": v, "tolerance": float("nan")}
+                                         for k, v in names.items()]}
+
+    blind = {r.check: r for r in drag_tiers._remora_and_shell_rows(
+        [run("M=1/3 x1", 0), run("M=1 x1", 0), run("M=2 x1", 0)])}
+    assert not blind["remoras at Mach 1/3: log10 of the count (factor 2)"].passed
+    assert blind["remoras at Mach 1 ('none')"].kind == "info"
+    assert blind["correlation shell at Mach 1/3: radius / 2 h_ij"].kind == "info"  # no shell
+    seeing = {r.check: r for r in drag_tiers._remora_and_shell_rows(
+        [run("M=1/3 x1", 30, peak=80.0), run("M=1/3 x1 seed=1", 40, peak=120.0),
+         run("M=1 x1", 1)])}
+    assert seeing["remoras at Mach 1/3: log10 of the count (factor 2)"].passed  # mean 35
+    assert seeing["remoras at Mach 1 ('none')"].kind == "upper_bound"
+    assert seeing["correlation shell at Mach 1/3: radius / 2 h_ij"].passed
+
+
+def test_other_seeds_are_realisations_not_judged_cases():
+    assert setup.case_is_judged({"velocity_kms": 161.0})
+    assert not setup.case_is_judged({"glass_seed": 1, "clump_seed": 1})

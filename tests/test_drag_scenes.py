@@ -37,8 +37,8 @@ def test_small_decelerating_model_slows_down(tmp_path):
     assert check(checks, "clump slows down (V_end / V_0)").passed
     v = result.records["clump"]["velocity"][:, 0]
     assert v[-1] < v[0]
-    # Mach 1 x1: the remora count is judged against the paper's "none"; the shell is measured
-    assert check(checks, "remoras").kind == "upper_bound"
+    # remoras and the shell are measured in every run (judged across runs in the tier checks)
+    assert check(checks, "remoras").measured >= 0
     assert np.isfinite(check(checks, "correlation shell: radius / 2 h_ij").measured)
     assert len(result.records["samples"]) == drag_decelerating.Params().remora_samples
     assert any(tmp_path.rglob("*.png"))  # figs 4-6 and V(t) with its fits
