@@ -181,12 +181,15 @@ def tier_figure(summaries, out_dir):
 DISCUSSION = """
 Pass criteria. A row with a paper error passes when |measured - expected| is within the
 combined error, sqrt(paper's^2 + ours^2). Ours is the drag's standard error over ten block means
-of the time series; for set 1 the scatter between three independent realisations of glass and
-clump (set 5 rerun with seeds 1 and 2: 12 % per drag, pooled over 8 models, 16 degrees of
-freedom) is added, carried through the drag law. Where the paper gives no error the tolerance is
-stated in the row and named in the code with its reason: set-5 drags 30 %, drag and
-cross-section ratios 20 %, the set-3 exponent 0.15 absolute; the order of the symmetrisations
-counts only steps larger than one standard error of the realisation means.
+of the time series (11.7 % rms for set 5). Three independent realisations of glass and clump
+(set 5 rerun with seeds 1 and 2, 8 models, 16 degrees of freedom) scatter by 12.3 % per drag,
+so they add only 3.7 % beyond the block noise; that excess is added to every set-1 point and
+carried through the drag law, and the eq. 4 fit uses these errors as absolute (scaled up by
+sqrt(chi^2/dof) when above 1). Where the paper gives no error the tolerance is stated in the
+row and named in the code with its reason: set-5 drags 30 %, drag and cross-section ratios 20 %,
+the set-3 exponent 0.15 absolute; a step in the order of the symmetrisations counts when it
+exceeds two standard errors of the difference (each mean's error: the pooled scatter over
+sqrt(3)). Rows of the extra-seed cases are kept as info; they enter through the tier rows.
 
 How to read the drag rows. Every paper comparison inverts a measured drag through the paper's own
 drag law (eq. 1, A1-A4). DESIGN.md's erratum fixes a0 = 1e-10 cm, chosen so that the paper's
@@ -200,9 +203,9 @@ That is 0.7 rho V^2 pi (2 h_ij)^2, the ram pressure on a sphere of radius 2 h_ij
 coefficient of 0.7: the size one expects for a blunt body at Mach 1. With a0 = 1e-10 cm it
 inverts to R_eff = 0.28 h_ij, and every eq. 4 row FAILS (set 1 fit: a = 0.25, paper 2.4 +- 0.2).
 
-With the printed a0 the same drags give R_eff/h_ij = (2.32 +- 0.07) M^-1/2 over set 1 (Mach 0.2
-to 2, both media, realisation scatter included), inside eq. 4's 2.4 +- 0.2; the 1e7 K and 1e8 K
-models agree at equal Mach number (2.96 and 3.03 at Mach 0.5, 2.08 and 2.14 at Mach 1), so the
+With the printed a0 the same drags give R_eff/h_ij = (2.31 +- 0.07) M^-1/2 over set 1 (Mach 0.2
+to 2, both media), inside eq. 4's 2.4 +- 0.2; the 1e7 K and 1e8 K models agree at equal Mach
+number (2.96 and 3.03 at Mach 0.5, 2.08 and 2.14 at Mach 1), so the
 paper's finding that R_eff depends on the Mach number alone is reproduced. The decelerating
 Mach-1 model agrees independently: R_eff = 0.155 Mpc with the printed a0 (Table 1: 0.19 +-
 0.01). And set 5 run in the 1e8 K medium gives, as means of three realisations, kernel
@@ -212,25 +215,28 @@ Mach-1 model agrees independently: R_eff = 0.155 Mpc with the printed a0 (Table 
 
 So spf's numbers favour another resolution of the paper's inconsistency than DESIGN.md's: a0 =
 1e-9 cm as printed, with set 5 run in the 1e8 K medium (1529 km/s). Under that reading spf
-agrees with eq. 4, Table 1 and the three set-5 drags at once (not with their spread, below). The full tier therefore also
-runs set 5 in 1e8 K gas. spf cannot prove which reading the authors meant; both are shown.
+agrees with eq. 4, Table 1 and the three set-5 drags at once (not with their spread, below).
+The full tier therefore also runs set 5 in 1e8 K gas. One statement of the paper points the
+other way: its "drag ~ rho_hot^(1/3)" (sec. 5.1.3) follows from its own Table 2 through eq. 1
+only with a0 = 1e-10 cm (exponent 0.11-0.26; printed a0: 0.56-0.70; see drag_decelerating).
+spf cannot prove which reading the authors meant; both are shown.
 
 Below Mach 0.2 (beyond the paper): at Mach 0.1 R_eff/h_ij (printed a0) is 9.2 (1e7 K) and 8.2
 (1e8 K), above eq. 4's 7.6; there is no plateau, the rise steepens. The drags themselves show
-why: below Mach 0.6 they grow as V^0.64 in both media, above Mach 0.9 as V^1.6-1.7. A drag
-nearly linear in V, read through a quadratic drag law, needs an effective radius growing as
-the speed falls.
+why: from Mach 0.1 to 0.5 they grow as V^(0.49 +- 0.09) in 1e7 K gas and V^(0.65 +- 0.05) in
+1e8 K gas, from Mach 1 to 2 as V^(1.5 +- 0.3). A drag sub-linear in V, read through a
+quadratic drag law, needs an effective radius growing as the speed falls.
 
 Symmetrisation (set 5, three realisations each). Only the first step of the paper's order is
-resolved: the kernel-averaged drag is 1.31 times the arithmetic one in 1e7 K gas (3.2 standard
-errors; 1.37 and 4.0 in 1e8 K gas; paper 1.4). Arithmetic, geometric and harmonic agree within
+resolved: the kernel-averaged drag is 1.31 times the arithmetic one in 1e7 K gas (2.7 standard
+errors; 1.37 and 3.1 in 1e8 K gas; paper 1.4). Arithmetic, geometric and harmonic agree within
 a fraction of a standard error (1e7 K: 7.8, 7.7, 7.6 e34 dyne; 1e8 K: 7.3, 7.8, 7.4 e35 dyne),
-so the order check FAILS and kernel/harmonic is 1.34 (paper 2.4). Geometric is not outside the
-arithmetic-harmonic interval, as the paper predicted without running it, but the interval is
-empty of information. Seed 0 alone showed kernel > arithmetic > geometric > harmonic; the
-other seeds reorder the last three. h_ij differs by 1.26x between arithmetic and harmonic, so
-a drag ~ h_ij^2 (the paper's cross-section picture) would give them a ratio of 1.6; spf
-measures 1.02 +- 0.13 (1e7 K).
+so the order check FAILS and kernel/harmonic is 1.34 (paper 2.4). Whether geometric lies
+between arithmetic and harmonic, as the paper predicted without running it, cannot be tested:
+there is no resolved interval (the row is info). Seed 0 alone showed kernel > arithmetic >
+geometric > harmonic; the other seeds reorder the last three. h_ij differs by 1.26x between
+arithmetic and harmonic, so a drag ~ h_ij^2 (the paper's cross-section picture) would give
+them a ratio of 1.6; spf measures 1.02 +- 0.13 (1e7 K).
 
 Set 6 (Mach 1/3, 1e7 K; the paper does not say which). The set-6 repulsion spreads the clump to
 r_half = 36 kpc and its cross-section (union of 2 h_ij disks) grows by 1.55 (paper 1.6). But the
