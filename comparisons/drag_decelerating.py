@@ -24,6 +24,9 @@ from . import drag_setup as setup
 NAME = "drag_decelerating"
 DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper sets 2 and 3)"
 
+# Bumped when metrics() gains rows, so that spf verify flags stored runs that lack them.
+# 1: remoras, the correlation shell (interpolated width, radius in kpc), captured at one sample.
+METRICS_VERSION = 1
 MACH_LABELS = {1.0 / 3.0: "1/3", 1.0: "1", 2.0: "2"}
 REALISATION_SEEDS = (1, 2)  # glass and clump seeds beside 0: three realisations of each x1 model
 SHELL_SEARCH_HIJ = (1.0, 4.0)  # the shell peak is looked for between h_ij and 4 h_ij

@@ -108,6 +108,7 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         out.mkdir(parents=True, exist_ok=True)
         (out / "params.json").write_text(json.dumps(
             {"scene": scene.NAME, "case": case, "parameters": parameters, "code": info,
+             "metrics_version": getattr(scene, "METRICS_VERSION", 0),
              "initial_conditions": str(ic) if ic else "generated"},
             indent=2, default=str))
     counter = [0]

@@ -58,13 +58,18 @@ def stored_summary(scene, overrides, run_dir):
     return json.loads(metrics.read_text())
 
 
+def stored_metrics_version(run_dir):
+    """The METRICS_VERSION a stored run was measured with (0 before versions were recorded)."""
+    return int(json.loads((run_dir / "params.json").read_text()).get("metrics_version", 0))
+
+
 def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resume=False,
            stored_only=False):
     """Run every case of the tier; with ``resume``, reuse finished runs whose stored parameters
     match (the report is then built from stored metrics, not re-runs); with ``stored_only``,
     run nothing and report the stored cases, listing the missing ones as not run."""
     resume = resume or stored_only
-    not_run = []
+    not_run, stale = [], []
     if tier not in TIERS:
         raise ValueError(f"unknown tier {tier!r}; tiers: {', '.join(TIERS)}")
     names = list(only) if only else scene_names()
@@ -80,6 +85,8 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
             summary = stored_summary(scene, overrides, run_dir) if resume else None
             if summary is not None:
                 log(f"[spf verify] {scene.NAME} / {case}: stored result reused")
+                if stored_metrics_version(run_dir) < getattr(scene, "METRICS_VERSION", 0):
+                    stale.append(f"{scene.NAME} / {case}")
                 checks = [Check(**{k: v for k, v in row.items() if k != "passed"})
                           for row in summary["checks"]]
             elif stored_only:
@@ -123,6 +130,11 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
     discussions = {scene.NAME: scene.DISCUSSION for scene in scenes if hasattr(scene, "DISCUSSION")}
     for name, text in markdown.items():
         discussions[f"{name}: tables"] = text
+    if stale:
+        discussions["stored runs with older metrics"] = (
+            "These stored runs were measured before their scene's current METRICS_VERSION, so "
+            "rows added since are missing from them (rerun a case by deleting its folder and "
+            "using --resume): " + "; ".join(stale) + ".")
     if not_run:
         discussions["cases not run"] = ("These cases of the tier have no stored result yet "
                                         "(run `spf verify --tier " + tier + " --resume`): "
