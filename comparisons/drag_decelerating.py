@@ -212,10 +212,49 @@ def tier_markdown(summaries):
 
 
 DISCUSSION = """
-The decelerating models fit R_eff to the clump's V(t) through the paper's drag law. As for the
-fixed-velocity models (see drag_fixed), the self-consistent a0 = 1e-10 cm makes every Table 1
-and 2 comparison FAIL by about a factor of ten, while the printed a0 = 1e-9 cm brings spf close
-to the paper: at x1, R_eff = 0.366, 0.155 and 0.134 Mpc at Mach 1/3, 1 and 2 against Table 1's
-0.26, 0.19 and 0.14 (Table 2: 0.34, 0.17, 0.14). The fit errors quoted are those of the fit to
-one realisation only; realisation scatter (other glass and clump seeds) is not yet included.
+Method and pass criteria. R_eff is fitted to the clump's V(t) after the first 10 % of the run,
+through eq. 1 with the initial velocity a nuisance parameter (the figures show both fits and
+their residuals). Our error on a fitted R_eff is the fit's (0.2-2 %) plus the scatter between
+three realisations of glass and clump of the x1 models: 6.8 % per fit (printed a0), pooled
+over 3 models, 6 degrees of freedom, applied to every table row (over sqrt(3) for the x1
+means). Table rows pass within the combined error, paper's and ours. The set-3 exponent is
+the slope of ln F_D(R_eff, V_0) against ln rho_hot; it is judged against the paper's "~1/3"
+(0.15 absolute) and against the slope the paper's own Table 2 gives by the same computation
+(combined propagated error). Remoras: within a factor 2 of the paper's 44 at Mach 1/3; "none"
+at Mach 1 and 2 is judged only if the criterion finds remoras at Mach 1/3. The shell: log10
+of its overabundance within 0.5 of 2; its radius only if the shell is real.
+
+Tables 1 and 2. With a0 = 1e-10 cm every row FAILS by about a factor of ten (as set 1 in
+drag_fixed). With the printed a0 spf is close to the paper and follows its trends: at x1 (mean
+of three realisations) R_eff = 0.376, 0.153 and 0.120 Mpc at Mach 1/3, 1 and 2 against Table
+1's 0.26, 0.19, 0.14 and Table 2's 0.34, 0.17, 0.14. Set 2 (more particles at fixed density)
+shrinks R_eff as the paper found: x5/x1 = 0.65, 0.69, 0.81 against 0.62, 0.42, 0.64. Set 3
+(denser medium, fixed particle mass) leaves R_eff about constant at Mach 1 and 2 (0.153,
+0.133, 0.144 and 0.120, 0.114, 0.112 Mpc; paper 0.17, 0.16, 0.15 and 0.14, 0.13, 0.12), but at
+Mach 1/3 spf's R_eff grows (0.376, 0.426, 0.476) where the paper's falls (0.34, 0.32, 0.30):
+in the x5 medium the Mach 1/3 clump stops within the run (V_end/V_0 = -0.03), so the late
+data are not a free deceleration. Of the 18 printed-a0 R_eff rows 8 pass, 7 of them Table 2
+rows, which carry the paper's printed +- 0.1 Mpc (probably +- 0.01, reference tittley2001):
+that error is what lets them pass. Realisation scatter matters: the Mach 2 x1 fit is 0.134,
+0.107 and 0.118 Mpc on the three seeds.
+
+Set 3 exponent. spf's drag grows as rho_hot^0.63 (Mach 1) and ^0.69 (Mach 2) with a0 = 1e-10
+cm, and ^0.73 and ^0.78 with the printed a0; not ~1/3. The paper's own Table 2 through the same
+computation gives 0.22 and 0.26 with a0 = 1e-10 cm, and 0.65 and 0.70 with the printed a0. So
+spf agrees with the paper's table under the printed a0 (PASS at Mach 1 and 2) and with neither
+its table nor its text under a0 = 1e-10 cm. The paper's "~1/3" follows from R_eff ~ h_ij, which
+its own Table 2 does not show at Mach 1 and 2 (R_eff nearly constant in Mpc while h_ij shrinks
+1.4x), and it agrees with the Table only with a0 = 1e-10 cm. At Mach 1/3 spf is steeper (0.81,
+1.03) because of the stopping clump above.
+
+Remoras and the shell (sec. 5.2.1, Figs. 5-6). spf finds no remoras in any x1 realisation at any
+Mach number (paper: 44 at Mach 1/3): FAIL, and the "none" rows at Mach 1 and 2 are therefore not
+a test. At the last sample alone 0-3 hot particles pass the capture criterion at Mach 1/3. The
+hot-about-clump correlation function peaks at 0.66 x 2 h_ij (87 kpc) with 1 + xi = 10 (mean
+log10 1.01; paper: 100x just beyond 2 h_ij): with 0.6 hot particles expected per 4 kpc bin
+that peak is about six particles, a Poisson-level excess, not a shell. The paper's printed
+"70 kpc" for the shell is h_ij (its Table 1 gives h_ij = 68 kpc), not 2 h_ij; spf's peak is
+nearer that reading. In the x5 Mach 1/3 medium, where the clump stops, two concentric layers
+of hot particles at 1.5 and 2.6 h_ij form around it (its figure): ordering around a resting
+clump, not the co-moving accretion the paper describes.
 """

@@ -215,10 +215,11 @@ Mach-1 model agrees independently: R_eff = 0.155 Mpc with the printed a0 (Table 
 
 So spf's numbers favour another resolution of the paper's inconsistency than DESIGN.md's: a0 =
 1e-9 cm as printed, with set 5 run in the 1e8 K medium (1529 km/s). Under that reading spf
-agrees with eq. 4, Table 1 and the three set-5 drags at once (not with their spread, below).
+agrees with eq. 4 and the three set-5 drags at once (not with their spread, below), and its
+Table 1 radii are within about 20-30 % of the paper's at Mach 1 and 2 (1.5x high at Mach 1/3).
 The full tier therefore also runs set 5 in 1e8 K gas. One statement of the paper points the
 other way: its "drag ~ rho_hot^(1/3)" (sec. 5.1.3) follows from its own Table 2 through eq. 1
-only with a0 = 1e-10 cm (exponent 0.11-0.26; printed a0: 0.56-0.70; see drag_decelerating).
+only with a0 = 1e-10 cm (exponent 0.17-0.26; printed a0: 0.61-0.70; see drag_decelerating).
 spf cannot prove which reading the authors meant; both are shown.
 
 Below Mach 0.2 (beyond the paper): at Mach 0.1 R_eff/h_ij (printed a0) is 9.2 (1e7 K) and 8.2
