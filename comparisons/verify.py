@@ -167,6 +167,14 @@ def _timing(summaries, total):
             f"{len(runs)} runs, the sum of each run's wall time; this invocation: {total:.1f} s")
 
 
+def _by_scene(table):
+    """[(scene, judged checks, passed)] in the table's order of scenes."""
+    judged = table[table["kind"] != "info"]
+    return [(scene, int((judged["scene"] == scene).sum()),
+             int(judged.loc[judged["scene"] == scene, "passed"].sum()))
+            for scene in dict.fromkeys(table["scene"])]
+
+
 def _report(tier, table, summaries, total, discussions=None):
     judged = table[table["kind"] != "info"]
     n_pass = int(judged["passed"].sum())
@@ -175,12 +183,21 @@ def _report(tier, table, summaries, total, discussions=None):
              f"- checks passed: {n_pass} / {len(judged)} (plus {len(table) - len(judged)} "
              "measured values marked 'info', whose tolerance column holds their error)",
              f"- {_timing(summaries, total)}", "",
-             "| scene | case | check | measured | expected | tolerance | units | result | reference |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    for row in table.itertuples(index=False):
-        lines.append(f"| {row.scene} | {row.case} | {row.check} | {row.measured:.6g} | "
-                     f"{row.expected:.6g} | {row.tolerance:.6g} | {row.units} | "
-                     f"{_status(row)} | {row.reference} |")
+             "| scene | judged checks | PASS | FAIL |", "|---|---|---|---|"]
+    for scene, n, passed in _by_scene(table):
+        lines.append(f"| {scene} | {n} | {passed} | {n - passed} |")
+    header = ["| scene | case | check | measured | expected | tolerance | units | result | "
+              "reference |", "|---|---|---|---|---|---|---|---|---|"]
+
+    def table_lines(rows):
+        return [f"| {row.scene} | {row.case} | {row.check} | {row.measured:.6g} | "
+                f"{row.expected:.6g} | {row.tolerance:.6g} | {row.units} | "
+                f"{_status(row)} | {row.reference} |" for row in rows.itertuples(index=False)]
+
+    tier_rows = table[table["case"] == "tier"]
+    if len(tier_rows):
+        lines += ["", "## Checks across cases", "", *header, *table_lines(tier_rows)]
+    lines += ["", "## Every check", "", *header, *table_lines(table)]
     runs = [s for s in summaries if not s.get("figure_only")]
     lines += ["", "## Runs", "",
               "| scene | case | particles | steps | wall s | neighbour pairs |", "|---|---|---|---|---|---|"]
@@ -226,17 +243,28 @@ def _report_html(tier, table, summaries, total, discussions, out):
              f"<h1>spf verification report ({esc(tier)} tier)</h1>",
              f"<p>git revision <code>{esc(git_revision())}</code>; checks passed "
              f"{int(judged['passed'].sum())} / {len(judged)}; {esc(_timing(summaries, total))}</p>",
-             "<table><tr>" + "".join(f"<th>{c}</th>" for c in
-                                     ("scene", "case", "check", "measured", "expected",
-                                      "tolerance", "units", "result", "reference")) + "</tr>"]
-    for row in table.itertuples(index=False):
-        status = _status(row).strip("*")
-        parts.append(f"<tr class='{status}'><td>{esc(str(row.scene))}</td><td>{esc(str(row.case))}"
-                     f"</td><td>{esc(str(row.check))}</td><td>{row.measured:.6g}</td>"
-                     f"<td>{row.expected:.6g}</td><td>{row.tolerance:.6g}</td>"
-                     f"<td>{esc(str(row.units))}</td><td>{status}</td>"
-                     f"<td>{esc(str(row.reference))}</td></tr>")
+             "<table><tr><th>scene</th><th>judged checks</th><th>PASS</th><th>FAIL</th></tr>"]
+    parts += [f"<tr><td>{esc(scene)}</td><td>{n}</td><td>{passed}</td><td>{n - passed}</td></tr>"
+              for scene, n, passed in _by_scene(table)]
     parts.append("</table>")
+
+    def html_table(rows):
+        out = ["<table><tr>" + "".join(f"<th>{c}</th>" for c in
+                                       ("scene", "case", "check", "measured", "expected",
+                                        "tolerance", "units", "result", "reference")) + "</tr>"]
+        for row in rows.itertuples(index=False):
+            status = _status(row).strip("*")
+            out.append(f"<tr class='{status}'><td>{esc(str(row.scene))}</td>"
+                       f"<td>{esc(str(row.case))}</td><td>{esc(str(row.check))}</td>"
+                       f"<td>{row.measured:.6g}</td><td>{row.expected:.6g}</td>"
+                       f"<td>{row.tolerance:.6g}</td><td>{esc(str(row.units))}</td>"
+                       f"<td>{status}</td><td>{esc(str(row.reference))}</td></tr>")
+        return out + ["</table>"]
+
+    tier_rows = table[table["case"] == "tier"]
+    if len(tier_rows):
+        parts += ["<h2>Checks across cases</h2>", *html_table(tier_rows)]
+    parts += ["<h2>Every check</h2>", *html_table(table)]
     for scene, text in (discussions or {}).items():
         parts.append(f"<h2>Discussion: {esc(scene)}</h2>")
         parts += [f"<pre>{esc(p.strip())}</pre>" if "|" in p or p.lstrip().startswith("#")
