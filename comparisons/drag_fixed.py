@@ -153,6 +153,11 @@ TIERS = {
         # which medium; spf's 1e8 K Mach 1 drag (set 1) is close to the paper's set-5 value.
         **{f"set5 T=1e8 {s}": {"symmetrisation": s, "temperature_k": 1e8,
                                "velocity_kms": _velocity(1.0, 1e8)} for s in SET5_VARIANTS},
+        # Set 6 again in the 1e8 K medium: with the printed a0, eq. 4 predicts ~4e35 dyne for
+        # Mach 1/3 there, close to the paper's set-6 drags (tests/test_reference_drag.py).
+        "set6 T=1e8 compact": {"temperature_k": 1e8, "velocity_kms": _velocity(1 / 3, 1e8)},
+        "set6 T=1e8 extended": {"temperature_k": 1e8, "velocity_kms": _velocity(1 / 3, 1e8),
+                                "clump_repulsion_kpc": 36.0},
         # Figures 7-9: a Mach 1/3 clump (the remora regime) with tracked hot particles.
         "figs7-9 M=0.333 tracked": {"temperature_k": 1e7, "velocity_kms": _velocity(1 / 3, 1e7),
                                     "travel_mpc": 0.6, "track_grazers": 12},

@@ -177,19 +177,35 @@ def fixed_velocity_tier_checks(summaries):
         rows += _set5_rows({name: realisation_mean(runs, scatter)
                             for name, runs in variants.items()},
                            f"set 5 (T = {temperature:.0e} K)")
-    set6 = by_case(summaries, "set6")
-    if {"set6 compact", "set6 extended"} <= set(set6):
-        compact, extended = set6["set6 compact"], set6["set6 extended"]
-        rows.append(checks.relative(
-            "set 6 drag ratio compact / extended",
-            measured(compact, "drag")[0] / measured(extended, "drag")[0],
-            paper.SET6_DRAG_COMPACT.value / paper.SET6_DRAG_EXTENDED.value,
-            RATIO_RELATIVE_TOLERANCE, "", paper.SET6_DRAG_COMPACT.citation))
-        rows.append(checks.relative(
-            "set 6 cross-section ratio extended / compact",
-            measured(extended, "cross-section")[0] / measured(compact, "cross-section")[0],
-            paper.SET6_CROSS_SECTION_RATIO.value, RATIO_RELATIVE_TOLERANCE, "",
-            paper.SET6_CROSS_SECTION_RATIO.citation))
+    media = {}
+    for case, summary in by_case(summaries, "set6").items():
+        media.setdefault(measured(summary, "T_hot")[0], {})[case.split()[-1]] = summary
+    for temperature, pair in sorted(media.items()):
+        if {"compact", "extended"} <= set(pair):
+            rows += _set6_rows(pair["compact"], pair["extended"],
+                               f"set 6 (T = {temperature:.0e} K)")
+    return rows
+
+
+def _set6_rows(compact, extended, label):
+    """Set 6 (sec. 5.2.2): the compact and the spread clump's drags against 6.0e35 and 4.2e35
+    dyne (30 %, as set 5's), their ratio, and the cross-section ratio against 1.6."""
+    rows = []
+    for summary, value in ((compact, paper.SET6_DRAG_COMPACT),
+                           (extended, paper.SET6_DRAG_EXTENDED)):
+        rows.append(checks.relative(f"{label} drag, {summary['case'].split()[-1]}",
+                                    measured(summary, "drag")[0], value.value,
+                                    SET5_DRAG_RELATIVE_TOLERANCE, "dyne", value.citation))
+    rows.append(checks.relative(
+        f"{label} drag ratio compact / extended",
+        measured(compact, "drag")[0] / measured(extended, "drag")[0],
+        paper.SET6_DRAG_COMPACT.value / paper.SET6_DRAG_EXTENDED.value,
+        RATIO_RELATIVE_TOLERANCE, "", paper.SET6_DRAG_COMPACT.citation))
+    rows.append(checks.relative(
+        f"{label} cross-section ratio extended / compact",
+        measured(extended, "cross-section")[0] / measured(compact, "cross-section")[0],
+        paper.SET6_CROSS_SECTION_RATIO.value, RATIO_RELATIVE_TOLERANCE, "",
+        paper.SET6_CROSS_SECTION_RATIO.citation))
     return rows
 
 

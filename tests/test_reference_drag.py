@@ -478,3 +478,22 @@ def test_eq4_helper_and_paper_value_registry():
     assert paper.table_row(2, "1/3", 5).r_eff_over_h_ij == (6.2, 0.1)
     with pytest.raises(KeyError):
         paper.table_row(1, "3", 1)
+
+
+SET6_CHOICE_RELATIVE = 0.05  # issue 5 quotes "about 5e35" and "~5e36": 5 % covers its rounding
+
+
+def test_set6_drag_expected_at_mach_third_picks_the_medium():
+    """Issue 5: eq. 4 and the self-consistent drag law give about 5e35 dyne for Mach 1/3 in 1e7 K
+    gas (close to set 6's 6.0e35) and ~5e36 in 1e8 K gas. With the printed a0 the same
+    prediction is ~4e35 in 1e8 K gas instead (sec. 5.2.2 does not say which medium)."""
+    h_ij = 0.068 * MPC  # Table 1 x1 rows: h_ij = 68 kpc
+    ratio, _ = paper.eq4_r_eff_over_h_ij(1.0 / 3.0)
+    for temperature, expected in ((1e7, 5e35), (1e8, 5e36)):
+        v = drag.sound_speed(temperature) / 3.0
+        force = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, temperature)
+        assert abs(force / expected - 1.0) < SET6_CHOICE_RELATIVE
+    v = drag.sound_speed(1e8) / 3.0
+    printed = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, 1e8,
+                              particle_diameter=drag.A0_PRINTED)
+    assert abs(printed / 4e35 - 1.0) < SET6_CHOICE_RELATIVE  # cf. set 6's 4.2e35 and 6.0e35
