@@ -244,10 +244,15 @@ geometric > harmonic; the other seeds reorder the last three. h_ij differs by 1.
 arithmetic and harmonic, so a drag ~ h_ij^2 (the paper's cross-section picture) would give
 them a ratio of 1.6; spf measures 1.02 +- 0.13 (1e7 K).
 
-Set 6 (Mach 1/3, 1e7 K; the paper does not say which). The set-6 repulsion spreads the clump to
-r_half = 36 kpc and its cross-section (union of 2 h_ij disks) grows by 1.55 (paper 1.6). But the
-extended clump's drag is 1.4 times the compact one's (paper: 0.7), so spf does not reproduce
-"a compact core doubles the drag": in spf the drag follows the cross-section.
+Set 6 (Mach 1/3; the paper does not say in which medium). Eq. 4 predicts 5.0e35 dyne in 1e7 K
+gas with a0 = 1e-10 cm and 3.9e35 in 1e8 K gas with the printed a0, both near the paper's
+6.0e35 and 4.2e35, so set 6 runs in both. The repulsion spreads the clump to r_half = 36 kpc
+and its cross-section (union of 2 h_ij disks) grows by 1.55 (1e7 K) and 1.54 (1e8 K; paper
+1.6). But in both media the extended clump drags about 1.45 times more than the compact one
+(ratio compact/extended 0.71 and 0.69; paper 1.43), so spf does not reproduce "a compact core
+doubles the drag": in spf the drag follows the cross-section. In 1e8 K gas the drags
+themselves are 3.2e35 (compact, paper 6.0e35) and 4.6e35 (extended, paper 4.2e35); in 1e7 K
+gas ten times lower.
 
 Remoras. spf finds none in the fixed-velocity Mach 1/3 runs (the paper's 44 are from its
 decelerating runs, judged in drag_decelerating) with the stated criterion (within 3 h_ij, moving
