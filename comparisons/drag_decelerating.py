@@ -249,7 +249,13 @@ its own Table 2 does not show at Mach 1 and 2 (R_eff nearly constant in Mpc whil
 
 Remoras and the shell (sec. 5.2.1, Figs. 5-6). spf finds no remoras in any x1 realisation at any
 Mach number (paper: 44 at Mach 1/3): FAIL, and the "none" rows at Mach 1 and 2 are therefore not
-a test. At the last sample alone 0-3 hot particles pass the capture criterion at Mach 1/3. The
+a test. At the last sample alone 0-3 hot particles pass the capture criterion at Mach 1/3. A
+looser criterion (one run, seed 0: within 4 h_ij, within 50 % of the clump's speed, at 3
+samples over the last 10 %; `spf run drag_decelerating --set temperature_k=1e8 --set
+velocity_kms=500 --set remora_radius_hij=4 --set remora_speed_fraction=0.5 --set
+remora_dwell_fraction=0.1 --set remora_samples=3`) finds 5 remoras, and 24 hot particles pass it
+at the last sample alone: the count depends on the criterion, but none found here gives a
+lasting co-moving population of 44. The
 hot-about-clump correlation function peaks at 0.66 x 2 h_ij (87 kpc) with 1 + xi = 10 (mean
 log10 1.01; paper: 100x just beyond 2 h_ij): with 0.6 hot particles expected per 4 kpc bin
 that peak is about six particles, a Poisson-level excess, not a shell. The paper's printed
