@@ -197,6 +197,8 @@ def _report(tier, table, summaries, total, discussions=None):
     tier_rows = table[table["case"] == "tier"]
     if len(tier_rows):
         lines += ["", "## Checks across cases", "", *header, *table_lines(tier_rows)]
+    for scene, text in (discussions or {}).items():  # read before the long table
+        lines += ["", f"## Discussion: {scene}", "", text.strip()]
     lines += ["", "## Every check", "", *header, *table_lines(table)]
     runs = [s for s in summaries if not s.get("figure_only")]
     lines += ["", "## Runs", "",
@@ -204,8 +206,6 @@ def _report(tier, table, summaries, total, discussions=None):
     for s in runs:
         lines.append(f"| {s['scene']} | {s['case']} | {s['n_particles']} | {s['steps']} | "
                      f"{s['wall_s']:.1f} | {s['neighbour_pairs']} |")
-    for scene, text in (discussions or {}).items():
-        lines += ["", f"## Discussion: {scene}", "", text.strip()]
     figures = [s for s in summaries if s.get("figure")]
     if figures:
         lines += ["", "## Figures", ""]
@@ -264,11 +264,11 @@ def _report_html(tier, table, summaries, total, discussions, out):
     tier_rows = table[table["case"] == "tier"]
     if len(tier_rows):
         parts += ["<h2>Checks across cases</h2>", *html_table(tier_rows)]
-    parts += ["<h2>Every check</h2>", *html_table(table)]
     for scene, text in (discussions or {}).items():
         parts.append(f"<h2>Discussion: {esc(scene)}</h2>")
         parts += [f"<pre>{esc(p.strip())}</pre>" if "|" in p or p.lstrip().startswith("#")
                   else f"<p>{esc(p.strip())}</p>" for p in text.strip().split("\n\n")]
+    parts += ["<h2>Every check</h2>", *html_table(table)]
     for s in summaries:
         if not s.get("figure"):
             continue
