@@ -11,6 +11,9 @@ import pytest
 from scipy.integrate import quad
 
 import reference.ewald as ewald
+# The REBOUND, net-force and tree tolerances are the gravity_forces scene's (reasons there).
+from comparisons.gravity_forces import (NET_FORCE_TOLERANCE, REBOUND_RELATIVE_TOLERANCE,
+                                        TREE_MEDIAN_TOLERANCE, TREE_P99_TOLERANCE)
 from reference.ewald import CUBIC_SELF_POTENTIAL, ewald_accelerations
 from reference.rebound_adapter import (rebound_accelerations, rebound_leapfrog_positions,
                                        softened_total_energy)
@@ -18,13 +21,6 @@ from spf.gravity import GRAVITY_METHODS, SOFTENING_KERNELS, accelerations
 from spf.gravity.softening import KERNEL_SPLINE, softened_shapes
 from spf.gravity.tree import build_octree
 
-# Same pair law as REBOUND's basic gravity, only the summation order differs: rounding ~1e-15.
-REBOUND_RELATIVE_TOLERANCE = 1e-12
-# Every pair enters twice with opposite sign; what is left of sum m a is rounding.
-NET_FORCE_TOLERANCE = 1e-10
-# The brief's accuracy target for the octree at the default theta = 0.5.
-TREE_MEDIAN_TOLERANCE = 1e-3
-TREE_P99_TOLERANCE = 1e-2
 # theta -> 0 opens every node, leaving the direct sum in a different order.
 TREE_EXACT_TOLERANCE = 1e-12
 # The brief's accuracy target for the periodic solver at its default settings.
