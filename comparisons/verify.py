@@ -102,6 +102,7 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                 checks = [unjudged(c, "one realisation of several, judged in the tier checks")
                           for c in checks]
                 summary["passed"] = True
+                summary["judged"] = False
             summary["out_dir"] = str(run_dir.relative_to(out))
             summary["overrides"] = dict(overrides)
             summaries.append(summary)
@@ -215,9 +216,9 @@ def _report(tier, table, summaries, total, discussions=None):
     return "\n".join(lines) + "\n"
 
 
-def _embedded_image(path, width=1100, quality=85):
+def _embedded_image(path, width=900, quality=75):
     """A figure as base64 for the HTML page: re-encoded as a JPEG at most ``width`` pixels wide
-    (a tenth of the PNG's size, so a full-tier page with dozens of figures stays small)."""
+    (~70 kB for a six-panel figure, so a full-tier page with dozens of figures stays small)."""
     import io
 
     from PIL import Image
@@ -273,9 +274,14 @@ def _report_html(tier, table, summaries, total, discussions, out):
         if not s.get("figure"):
             continue
         path = Path(out) / s["out_dir"] / s["figure"]
-        if path.exists():
+        title = f"<h3>{esc(s['scene'])} / {esc(s['case'])}</h3>"
+        if not s.get("judged", True):
+            # an extra realisation repeats a judged case's figure: linked (the PNG sits beside
+            # the page), not embedded, which keeps the page to a few MB
+            link = esc(f"{s['out_dir']}/{s['figure']}")
+            parts.append(f"{title}<p>extra realisation: <a href='{link}'>{link}</a></p>")
+        elif path.exists():
             mime, data = _embedded_image(path)
-            parts.append(f"<h3>{esc(s['scene'])} / {esc(s['case'])}</h3>"
-                         f"<img src='data:{mime};base64,{data}'>")
+            parts.append(f"{title}<img src='data:{mime};base64,{data}'>")
     parts.append("</body></html>")
     return "\n".join(parts)
