@@ -8,7 +8,7 @@
    mesh and pair parts timed separately and an isolated octree walk over the same particles.
 2b. The issue-4 target, periodic gravity no dearer than the SPH force loop per step: the Hydro
    and Gravity (P3M) terms of the drag scenes, each timed as the step loop calls it, on the real
-   drag box (comparisons.drag_setup: cached glass + relaxed clump; built on first use).
+   drag box (comparisons.drag.setup: cached glass + relaxed clump; built on first use).
 3. P3M force accuracy against reference/ewald.py versus mesh size, split radius, cutoff and
    interlacing (N = 1000 random and clustered particles).
 
@@ -152,7 +152,7 @@ def periodic_timing():
 def sph_versus_gravity_step():
     """One step's Hydro term (h update, neighbour search, density, forces) against its Gravity
     term (P3M, spline softening) on the drag scenes' 13,100-particle box, as run() calls them."""
-    from comparisons import drag_setup
+    from comparisons.drag import setup as drag_setup
     from spf.integrator import State
     from spf.terms import build_term
 

@@ -3,8 +3,8 @@ budget of the constant-velocity constraint."""
 
 import numpy as np
 
-from comparisons import drag_analysis as analysis
-from comparisons import drag_setup as setup
+from comparisons.drag import analysis
+from comparisons.drag import setup
 from spf.integrator import run
 from spf.particles import Box, Particles
 from spf.physics import Conservation, ConstantVelocity, GroupForce, Hydro
@@ -110,7 +110,7 @@ def _summary(case, drag, drag_error=1.0, temperature=1e7):
 
 
 def test_realisations_are_averaged_and_their_scatter_pooled():
-    from comparisons import drag_tiers
+    from comparisons.drag import tiers as drag_tiers
 
     summaries = [_summary("set5 arithmetic", 9.0), _summary("set5 arithmetic seed=1", 10.0),
                  _summary("set5 arithmetic seed=2", 11.0), _summary("set5 kernel", 20.0),
@@ -141,7 +141,7 @@ def test_shell_peak_finds_position_height_and_width():
 
 
 def test_symmetrisation_order_needs_significance_once_realised():
-    from comparisons import drag_tiers
+    from comparisons.drag import tiers as drag_tiers
 
     # kernel clearly above; arithmetic and harmonic equal within their scatter
     values = {"kernel": (20.0, 21.0, 19.0), "arithmetic": (10.0, 12.0, 8.0),
@@ -162,7 +162,7 @@ def test_symmetrisation_order_needs_significance_once_realised():
 
 
 def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
-    from comparisons import drag_tiers
+    from comparisons.drag import tiers as drag_tiers
 
     def run(case, radius):
         rows = [{"check": "R_eff (printed a0)", "measured": radius, "tolerance": 0.001}]
@@ -185,7 +185,7 @@ def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
 
 
 def test_density_exponent_is_the_log_log_slope_of_the_drag_law():
-    from comparisons import drag_tiers
+    from comparisons.drag import tiers as drag_tiers
     from reference import drag as drag_law
 
     factors, radii = (1, 2, 5), np.array([0.20, 0.16, 0.12])
@@ -203,7 +203,7 @@ def test_density_exponent_is_the_log_log_slope_of_the_drag_law():
 
 
 def test_remora_none_is_judged_only_when_the_criterion_can_find_remoras():
-    from comparisons import drag_tiers
+    from comparisons.drag import tiers as drag_tiers
 
     def run(case, remoras, peak=3.0):
         names = {"remoras": remoras, "correlation shell: 1 + xi at the peak": peak,

@@ -12,8 +12,8 @@ ordering test therefore uses the paper's size and is marked slow; even there onl
 import numpy as np
 import pytest
 
-from comparisons import drag_decelerating, drag_fixed
-from comparisons.runner import resolve_params, run_scene
+from comparisons.scenes import drag_decelerating, drag_fixed
+from comparisons.harness.runner import resolve_params, run_scene
 
 SMALL = {"n_hot": 2000, "n_clump": 20, "travel_mpc": 0.2}
 
@@ -45,7 +45,7 @@ def test_small_decelerating_model_slows_down(tmp_path):
 
 
 def test_unknown_drag_parameter_is_refused():
-    from comparisons.runner import SceneError
+    from comparisons.harness.runner import SceneError
 
     with pytest.raises(SceneError, match="no parameter 'mach_number'"):
         resolve_params(drag_fixed, {"mach_number": "1"})

@@ -12,7 +12,7 @@ from scipy.integrate import quad
 
 import reference.ewald as ewald
 # The REBOUND, net-force and tree tolerances are the gravity_forces scene's (reasons there).
-from comparisons.gravity_forces import (NET_FORCE_TOLERANCE, REBOUND_RELATIVE_TOLERANCE,
+from comparisons.scenes.gravity_forces import (NET_FORCE_TOLERANCE, REBOUND_RELATIVE_TOLERANCE,
                                         TREE_MEDIAN_TOLERANCE, TREE_P99_TOLERANCE)
 from reference.ewald import CUBIC_SELF_POTENTIAL, ewald_accelerations
 from reference.rebound_adapter import (rebound_accelerations, rebound_leapfrog_positions,

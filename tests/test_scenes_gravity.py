@@ -8,9 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from comparisons import gravity_forces, gravity_orbits, gravity_periodic
-from comparisons.runner import SceneError, resolve_params, run_scene
-from comparisons.verify import cases
+from comparisons.scenes import gravity_forces, gravity_orbits, gravity_periodic
+from comparisons.harness.runner import SceneError, resolve_params, run_scene
+from comparisons.harness.verify import cases
 from reference.rebound_adapter import softened_total_energy
 from spf.integrator import run
 from spf.physics import Gravity

@@ -1,6 +1,6 @@
 """Hydro verification scenes (issue 3) at their quick resolution, and Sod per symmetrisation.
 
-Each scene's quick case runs through comparisons.runner.run_scene and its checks must pass.
+Each scene's quick case runs through comparisons.harness.runner.run_scene and its checks must pass.
 Checks that fail honestly at the quick resolution (spf is behind its peer there) are split out
 into strict xfail tests that name the reason, so the rest of the scene still guards regressions
 and a fix shows up as an XPASS. Full-resolution runs are marked slow.
@@ -10,8 +10,8 @@ import functools
 
 import pytest
 
-from comparisons import sedov, sod, soundwave
-from comparisons.runner import run_scene
+from comparisons.scenes import sedov, sod, soundwave
+from comparisons.harness.runner import run_scene
 from spf.symmetrisation import SYMMETRISATIONS
 
 # Antisymmetric pair forces (Monaghan 1992 eq. 3.3) from ICs at rest: the net momentum is

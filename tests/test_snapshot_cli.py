@@ -8,9 +8,9 @@ import h5py
 import numpy as np
 import pytest
 
-from comparisons import glass
-from comparisons.cli import main
-from comparisons.runner import run_scene
+from comparisons.scenes import glass
+from comparisons.harness.cli import main
+from comparisons.harness.runner import run_scene
 from spf.integrator import run
 from spf.particles import Box, Particles
 from spf.physics import Hydro
@@ -169,7 +169,7 @@ def test_cli_usage_errors_exit_2_and_write_nothing(tmp_path, capsys, argv, messa
 
 def test_console_script_help():
     for command in ([], ["scenes"], ["run"], ["verify"]):
-        result = subprocess.run([sys.executable, "-m", "comparisons.cli", *command, "--help"],
+        result = subprocess.run([sys.executable, "-m", "comparisons.harness.cli", *command, "--help"],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and "usage" in result.stdout
 
@@ -177,7 +177,7 @@ def test_console_script_help():
 def test_stored_runs_record_their_metrics_version(tmp_path):
     import json
 
-    from comparisons.verify import stored_metrics_version
+    from comparisons.harness.verify import stored_metrics_version
 
     (tmp_path / "params.json").write_text(json.dumps({"parameters": {}}))
     assert stored_metrics_version(tmp_path) == 0  # runs from before versions were recorded

@@ -11,7 +11,7 @@ from scipy.optimize import curve_fit
 
 from reference import tittley2001 as paper
 
-from . import checks
+from ..common import checks
 
 SET5_DRAG_RELATIVE_TOLERANCE = 0.3  # paper drags carry no error; its R_eff errors (5-10 %,
 # Table 1) imply 10-20 % on a drag, plus our realisation scatter: 30 % stated up front

@@ -22,9 +22,9 @@ from spf.particles import Box, Particles
 from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro, Samples
 from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, internal_energy_from_temperature)
 
-from .clump_relax import GYR, KPC, UNITS, relaxed_clump
-from .clump_relax import repulsion as clump_repulsion
-from .glass import cached_glass
+from ..scenes.clump_relax import GYR, KPC, UNITS, relaxed_clump
+from ..scenes.clump_relax import repulsion as clump_repulsion
+from ..scenes.glass import cached_glass
 
 MEDIUM, CLUMP = 0, 1
 

@@ -12,7 +12,7 @@ import numpy as np
 from spf.particles import Box
 from spf.physics import GroupMotion
 
-from . import checks
+from ..common import checks
 from . import clump_relax as relax
 
 NAME = "clump_stability"
@@ -77,7 +77,7 @@ def metrics(result, p):
 def figure(result, p, out_dir):
     import matplotlib.pyplot as plt
 
-    from .plotting import stamp_figure
+    from ..common.plotting import stamp_figure
 
     motion = result.records["clump"]
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -15,9 +15,9 @@ import numpy as np
 
 from spf.units import temperature_from_internal_energy
 
-from . import drag_analysis as analysis
-from . import drag_setup as setup
-from .plotting import stamp_figure
+from . import analysis
+from . import setup
+from ..common.plotting import stamp_figure
 
 CORRELATION_BINS_KPC = np.linspace(2.0, 400.0, 100)
 

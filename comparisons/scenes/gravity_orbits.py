@@ -35,7 +35,7 @@ from spf.particles import PARTICLE_TYPE_COLLISIONLESS, Box, Particles
 from spf.physics import Gravity, Samples
 from spf.units import DIMENSIONLESS
 
-from . import checks
+from ..common import checks
 from .gravity_forces import PLUMMER_SOFTENING, sphere, stamp
 
 NAME = "gravity_orbits"

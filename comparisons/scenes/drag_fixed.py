@@ -17,9 +17,9 @@ import numpy as np
 from reference import tittley2001 as paper
 from spf.physics import Track
 
-from . import checks
-from . import drag_analysis as analysis
-from . import drag_setup as setup
+from ..common import checks
+from ..drag import analysis
+from ..drag import setup
 
 NAME = "drag_fixed"
 DESCRIPTION = "cold clump held at constant velocity in the hot periodic medium (paper sets 1, 5, 6)"
@@ -45,7 +45,7 @@ def physics(p):
 
 
 def figure(result, p, out_dir):
-    from .drag_figures import drag_figure
+    from ..drag.figures import drag_figure
 
     return drag_figure(result, p, physics(p), out_dir)
 
@@ -109,7 +109,7 @@ def metrics(result, p):
 
 def tier_checks(summaries):
     """Across-case checks of the full tier: eq. 4 fit to set 1, set 5 drags and ratios, set 6."""
-    from .drag_tiers import fixed_velocity_tier_checks
+    from ..drag.tiers import fixed_velocity_tier_checks
 
     return fixed_velocity_tier_checks(summaries)
 
@@ -178,7 +178,7 @@ def tier_figure(summaries, out_dir):
     """Figure 2 of the paper from the set 1 cases."""
     from pathlib import Path
 
-    from .drag_tiers import figure2
+    from ..drag.tiers import figure2
 
     return figure2(summaries, Path(out_dir) / "figure2_reff_vs_mach.png")
 

@@ -27,7 +27,7 @@ def cache_key(scene, p):
 
 def cached_end_state(scene, overrides, progress=False):
     """The particles at the end of ``scene`` run with ``overrides``: (particles, box, hit)."""
-    from .runner import params_dict, resolve_params, run_scene
+    from ..harness.runner import params_dict, resolve_params, run_scene
 
     p = resolve_params(scene, overrides)
     path = cache_dir() / scene.NAME / f"{scene.NAME}_{cache_key(scene, p)}.hdf5"

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .checks import Check, unjudged
+from ..common.checks import Check, unjudged
 from .registry import get_scene, scene_names
 from .runner import params_dict, resolve_params, run_scene
 from spf.snapshot import git_revision

@@ -27,10 +27,10 @@ from reference.soundwave import soundwave
 from spf.particles import Box, Particles
 from spf.units import DIMENSIONLESS
 
-from . import checks
-from .engine_options import HydroOptions, hydro_spec
+from ..common import checks
+from ..common.engine_options import HydroOptions, hydro_spec
 from .glass import cached_glass, tile
-from .profiles import convergence_order, l1_per_particle, measured_value, profile_figure
+from ..common.profiles import convergence_order, l1_per_particle, measured_value, profile_figure
 
 NAME = "soundwave"
 DESCRIPTION = ("linear sound wave (A = 1e-4, gamma 5/3, c_s = 1) for one period in a periodic "

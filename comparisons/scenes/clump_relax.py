@@ -27,7 +27,7 @@ from spf.physics import Damping, Gravity, GroupMotion, GroupRepulsion, Hydro
 from spf.units import (MPC_1E10MSUN_KMS, SOLAR_MASS_G, YEAR_S,
                        internal_energy_from_temperature)
 
-from . import checks
+from ..common import checks
 
 NAME = "clump_relax"
 DESCRIPTION = "the paper's 100-particle 2e11 Msun 1e4 K gas clump relaxed in isolation (cached)"
@@ -146,7 +146,7 @@ def metrics(result, p):
 
 def relaxed_clump(progress=False, **overrides):
     """The relaxed clump (centre of mass at the origin, at rest), cached: (particles, hit)."""
-    from .cache import cached_end_state
+    from ..common.cache import cached_end_state
 
     particles, _, hit = cached_end_state(sys.modules[__name__], overrides, progress)
     centre = np.average(particles.position, axis=0, weights=particles.mass)

@@ -4,7 +4,7 @@ Tittley et al. 2001 sets 2 and 3 (sec. 5.1.2-5.1.3): R_eff is fitted to the clum
 integrating dV/dt = -F_D(V, R_eff)/M (eq. 1, reference.drag.fit_effective_radius), with the
 self-consistent a0 (the printed a0 alongside); the measured h_clump, h_hot and h_ij give the
 Tables 1 and 2 columns, compared row by row with the paper's. Remoras (sec. 5.2.1: 44 in the
-Mach 1/3 run, none at Mach 1 and 2; criterion in drag_setup.DragParams, applied at five
+Mach 1/3 run, none at Mach 1 and 2; criterion in comparisons.drag.setup.DragParams, applied at five
 samples over the last 20 % of the run) and the shell of the hot-about-clump correlation function
 in the final state (Fig. 6: just beyond 2 h_ij, 100x overabundant, ~10 kpc wide) are measured in
 every run and judged, in the tier checks, for the x1 models, which Figs. 4-6 show.
@@ -17,9 +17,9 @@ import numpy as np
 from reference import drag as drag_law
 from reference import tittley2001 as paper
 
-from . import checks
-from . import drag_analysis as analysis
-from . import drag_setup as setup
+from ..common import checks
+from ..drag import analysis
+from ..drag import setup
 
 NAME = "drag_decelerating"
 DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper sets 2 and 3)"
@@ -87,7 +87,7 @@ def summary(result, p):
     captured_last = analysis.captured_hot_particles(last, centre, velocity, p.box_mpc,
                                                     p.remora_radius_hij * h_ij,
                                                     p.remora_speed_fraction)
-    from .drag_figures import correlation
+    from ..drag.figures import correlation
 
     r_kpc, xi_clump, _ = correlation(result.particles, p)
     h_ij_kpc = h_ij / setup.KPC
@@ -113,7 +113,7 @@ def summary(result, p):
 
 def figure(result, p, out_dir):
     """Figs. 4-6 of the paper from the final state, and V(t) with both drag-law fits."""
-    from .drag_figures import deceleration_panels, drag_figure
+    from ..drag.figures import deceleration_panels, drag_figure
 
     s = summary(result, p)
     fits = [("a0 = 1e-10 cm", s["r_eff_mpc"], s["fit_initial_velocity_kms"],
@@ -154,7 +154,7 @@ def metrics(result, p):
                     "Poisson context: with ~1 expected, a peak 1 + xi of a few is noise"),
     ]
     rows.append(checks.info("remoras", s["remoras"], "particles",
-                            "criterion: drag_setup.DragParams; judged in the tier checks"))
+                            "criterion: comparisons.drag.setup.DragParams; judged in the tier checks"))
     for row in table_rows(p):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
         for name, key, ours, our_error in (
@@ -199,14 +199,14 @@ TIERS = {"quick": {}, "full": _cases()}
 
 def tier_checks(summaries):
     """Set 3's drag-density exponent across the x1, x2, x5 mass-density cases."""
-    from .drag_tiers import decelerating_tier_checks
+    from ..drag.tiers import decelerating_tier_checks
 
     return decelerating_tier_checks(summaries)
 
 
 def tier_markdown(summaries):
     """Tables 1 and 2 side by side with spf's values (for the report)."""
-    from .drag_tiers import tables_side_by_side
+    from ..drag.tiers import tables_side_by_side
 
     return tables_side_by_side(summaries)
 

@@ -23,10 +23,10 @@ from spf.particles import Box, Particles
 from spf.physics import Conservation
 from spf.units import DIMENSIONLESS
 
-from . import checks
-from .engine_options import HydroOptions, hydro_spec
+from ..common import checks
+from ..common.engine_options import HydroOptions, hydro_spec
 from .glass import cached_glass, tile
-from .profiles import (binned_profile, convergence_order, l1_per_particle, measured_values,
+from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_values,
                        periodic_offset, profile_figure)
 
 NAME = "sedov"

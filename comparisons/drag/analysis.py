@@ -10,7 +10,7 @@ from scipy.spatial import cKDTree
 
 from reference import drag as drag_law
 
-from . import drag_setup as setup
+from . import setup
 
 BLOCKS = 10  # block averaging of a force history for the error of its mean
 FAR_FROM_CLUMP_MPC = 0.5  # "undisturbed medium": hot particles farther than this from the clump
@@ -110,7 +110,7 @@ def sample_states(result):
 
 
 def remoras_of_run(result, p, h_ij):
-    """Ids of the remoras of a run by the criterion of its parameters (drag_setup.DragParams)."""
+    """Ids of the remoras of a run by the criterion of its parameters (comparisons.drag.setup.DragParams)."""
     return remoras(sample_states(result), p.box_mpc, p.remora_radius_hij * h_ij,
                    p.remora_speed_fraction)
 

@@ -16,7 +16,7 @@ from spf.particles import Box, Particles
 from spf.physics import Damping, Hydro
 from spf.units import DIMENSIONLESS
 
-from . import checks
+from ..common import checks
 
 NAME = "glass"
 DESCRIPTION = "random particles in a periodic unit box relaxed with damping into a glass"
@@ -88,7 +88,7 @@ def metrics(result, p):
 
 
 def figure(result, p, out_dir):
-    from .plotting import stamp_figure
+    from ..common.plotting import stamp_figure
 
     import matplotlib.pyplot as plt
 
@@ -111,7 +111,7 @@ def cached_glass(progress=False, **overrides):
     """A relaxed glass in the unit box, from the cache or made now; returns (particles, hit)."""
     import sys
 
-    from .cache import cached_end_state
+    from ..common.cache import cached_end_state
 
     particles, _, hit = cached_end_state(sys.modules[__name__], overrides, progress)
     return particles, hit

@@ -27,7 +27,7 @@ from spf.physics import Gravity
 from spf.snapshot import git_revision
 from spf.units import DIMENSIONLESS
 
-from . import checks
+from ..common import checks
 
 NAME = "gravity_forces"
 DESCRIPTION = ("one force evaluation of a Plummer or Hernquist sphere (Plummer softening): direct "

@@ -25,10 +25,10 @@ from reference import riemann
 from spf.particles import Box, Particles
 from spf.units import DIMENSIONLESS
 
-from . import checks
-from .engine_options import HydroOptions, hydro_spec
+from ..common import checks
+from ..common.engine_options import HydroOptions, hydro_spec
 from .glass import cached_glass, tile
-from .profiles import (binned_profile, convergence_order, l1_per_particle, measured_value,
+from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_value,
                        profile_figure)
 
 NAME = "sod"

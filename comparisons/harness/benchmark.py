@@ -20,7 +20,7 @@ from spf.neighbours import neighbour_list
 from spf.particles import Box
 from spf.symmetrisation import symmetrisation_id
 
-from .glass import cached_glass, tile
+from ..scenes.glass import cached_glass, tile
 
 
 def _best(function, repeats):
@@ -86,7 +86,7 @@ def engine_benchmark(tiles=3, glass_side=16, n_sph=52, symmetrisation="arithmeti
 def startup_benchmark():
     """Wall time of a tiny `spf run glass` in a fresh process: cold (empty numba cache is not
     forced here; run after clearing __pycache__ for a true cold number) and cached."""
-    command = [sys.executable, "-m", "comparisons.cli", "run", "glass", "--set", "n_per_side=6",
+    command = [sys.executable, "-m", "comparisons.scenes.cli", "run", "glass", "--set", "n_per_side=6",
                "--set", "t_end=0.001", "--set", "n_sph=32", "--out",
                os.path.join(os.environ.get("TMPDIR", "/tmp"), "spf_startup")]
     times = []

@@ -90,7 +90,7 @@ def profile_figure(path, panels, result, specs, title, ncols=None):
     ``panels`` is a list of dicts with keys: label, coordinate, values (per particle), edges
     (bins), exact_coordinate, exact_values, optional xlabel, xlim, ylim and vlines
     ({name: x} marked with dotted lines). The figure is stamped with the run's provenance
-    (comparisons.plotting.stamp_figure) and written to ``path``.
+    (comparisons.common.plotting.stamp_figure) and written to ``path``.
     """
     import matplotlib
 

@@ -25,7 +25,7 @@ from spf.particles import PARTICLE_TYPE_COLLISIONLESS, Box, Particles
 from spf.physics import Gravity
 from spf.units import DIMENSIONLESS
 
-from . import checks
+from ..common import checks
 from .gravity_forces import PLUMMER_SCALE, relative_errors, sphere, stamp
 
 NAME = "gravity_periodic"

@@ -1,0 +1,54 @@
+"""The scene contract, written down once (STYLE.md; pyro2 gives every problem the same pieces).
+
+A scene is a module in ``comparisons/scenes/`` listed in ``harness/registry.py``. The runner and
+``spf verify`` call only what this Protocol names; the optional hooks are looked up with
+``hasattr`` and skipped when absent.
+"""
+
+from typing import Any, Protocol, runtime_checkable
+
+REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
+            "metrics")
+OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
+            "tier_figure", "case_is_judged", "discussion")
+
+
+@runtime_checkable
+class Scene(Protocol):
+    NAME: str
+    DESCRIPTION: str
+    # A frozen dataclass: defaults live there and only there; it carries t_end and
+    # output_times; an unknown key is a TypeError.
+    Params: type
+
+    def initial_conditions(self, p) -> tuple:
+        """(particles, box, units) for the resolved parameters."""
+
+    def physics(self, p) -> list:
+        """The spf.physics specs (force terms, constraints, measurements) the run needs."""
+
+    def reference(self, p, t) -> Any:
+        """The reference solution at time t, from reference/ (never from spf)."""
+
+    def metrics(self, result, p) -> list:
+        """[comparisons.common.checks.Check, ...] for one finished run."""
+
+
+# Optional hooks and their signatures (documentation; looked up with hasattr):
+OptionalHooks = {
+    "figure": "figure(result, p, out_dir) -> path | None: the run's figure, stamped",
+    "run_options": "run_options(p) -> dict: extra keyword arguments of spf.integrator.run",
+    "TIERS": "{tier: {case: overrides}}: the cases spf verify runs per tier",
+    "METRICS_VERSION": "int, bumped when metrics() gains rows",
+    "tier_checks": "tier_checks(summaries) -> [Check]: checks across a tier's cases",
+    "tier_markdown": "tier_markdown(summaries) -> str: tables for the report",
+    "tier_figure": "tier_figure(summaries, out_dir) -> path | None",
+    "case_is_judged": "case_is_judged(overrides) -> bool: False for extra realisations",
+    "discussion": "discussion(summaries, rows) -> str: report prose filled from the data",
+}
+
+
+def missing_pieces(scene) -> list:
+    """The required names a scene module lacks (a test asserts every registered scene has all)."""
+    return [name for name in REQUIRED if not hasattr(scene, name)]
+

@@ -1,0 +1,30 @@
+"""The scenes spf knows, by name. A scene is added here and nowhere else."""
+
+import importlib
+
+SCENE_MODULES = {
+    "glass": "comparisons.scenes.glass",
+    "clump_relax": "comparisons.scenes.clump_relax",
+    "clump_stability": "comparisons.scenes.clump_stability",
+    "drag_fixed": "comparisons.scenes.drag_fixed",
+    "drag_decelerating": "comparisons.scenes.drag_decelerating",
+    "soundwave": "comparisons.scenes.soundwave",
+    "sod": "comparisons.scenes.sod",
+    "sedov": "comparisons.scenes.sedov",
+    "gravity_forces": "comparisons.scenes.gravity_forces",
+    "gravity_periodic": "comparisons.scenes.gravity_periodic",
+    "gravity_orbits": "comparisons.scenes.gravity_orbits",
+}
+
+
+def scene_names():
+    return list(SCENE_MODULES)
+
+
+def get_scene(name):
+    from .runner import SceneError
+
+    try:
+        return importlib.import_module(SCENE_MODULES[name])
+    except KeyError:
+        raise SceneError(f"unknown scene {name!r}; scenes: {', '.join(SCENE_MODULES)}") from None
