@@ -18,7 +18,7 @@ class Hydro:
 
     symmetrisation: kernel | arithmetic (paper default) | harmonic | geometric.
     smoothing: ``hydra`` (Thacker et al. 2000 per-step update) or ``exact`` (count solve).
-    n_sph: target neighbours inside 2h (52 reproduces the paper's h_hot, see DESIGN.md).
+    n_sph: target neighbours inside 2h (52 reproduces the paper's h_hot, see docs/design.md).
     alpha, beta: Monaghan viscosity (1, 2: the standard values; the paper does not print them).
     eta2: the 0.01 h_ij^2 softening of mu_ij (Monaghan 1992).
     courant: dt <= courant h_i / v_sig,i (0.3, inferred; hydra's own factor is unpublished).

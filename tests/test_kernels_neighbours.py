@@ -22,7 +22,7 @@ def test_kernel_integrates_to_one(name):
 
 
 def test_cubic_spline_values():
-    """W(0, h) = 1/(pi h^3) and f(1) = 1/4 (DESIGN.md: M4 with support 2h)."""
+    """W(0, h) = 1/(pi h^3) and f(1) = 1/4 (docs/design.md: M4 with support 2h)."""
     kid = kernel_id("cubic_spline")
     h = 1.3
     w = kernel_w_array(np.array([0.0, h, 2.0 * h, 3.0 * h]), h, kid)
