@@ -34,7 +34,7 @@ def _cases(tier):
 
 def _assert_passes(scene, case, overrides, out_dir):
     _, checks, summary = run_scene(scene, overrides, out_dir, case=case, write_snapshots=False)
-    failed = [f"{c.check}: {c.measured:.3g} vs {c.tolerance:.3g}" for c in checks if not c.passed]
+    failed = [f"{c.check}: {c.measured:.3g} vs {c.tolerance:.3g}" for c in checks if c.judged and not c.passed]
     assert not failed, failed
     assert any(c.kind != "info" for c in checks)
     assert (out_dir / summary["figure"]).exists()

@@ -40,7 +40,7 @@ def quick_case(scene, case):
 
 def failures(checks, exclude=()):
     return [f"{c.check}: {c.measured:.4g} vs {c.tolerance:.4g}" for c in checks.values()
-            if not c.passed and c.check not in exclude]
+            if c.judged and not c.passed and c.check not in exclude]
 
 
 @pytest.mark.parametrize("case", list(soundwave.TIERS["quick"]))

@@ -5,9 +5,10 @@ Every check states how it passes:
 - ``absolute``: |measured - expected| <= tolerance;
 - ``relative``: |measured - expected| <= tolerance * |expected|;
 - ``lower_bound``: measured >= tolerance;
-- ``info``: a measured number reported for tables and figures, not a pass/fail criterion
-  (it counts as passed; its ``tolerance`` column holds the measurement's 1-sigma error).
-A measured value that is NaN never passes (except as info).
+- ``info``: a measured number reported for tables and figures, not a pass/fail criterion:
+  its ``passed`` is None (an empty cell in results.csv, null in JSON), and its ``tolerance``
+  column holds the measurement's 1-sigma error.
+A check whose measured value is NaN FAILS; an info row keeps its NaN, printed as NaN.
 """
 
 import math
@@ -32,10 +33,16 @@ class Check:
             raise ValueError(f"unknown check kind {self.kind!r}; valid: {', '.join(KINDS)}")
 
     @property
+    def judged(self):
+        """True for a pass/fail check, False for an info row."""
+        return self.kind != "info"
+
+    @property
     def passed(self):
+        """True or False for a check; None for an info row (it is not a verdict)."""
         m = float(self.measured)
         if self.kind == "info":
-            return True
+            return None
         if math.isnan(m):
             return False
         if self.kind == "upper_bound":
@@ -49,8 +56,28 @@ class Check:
     def row(self):
         row = asdict(self)
         row["measured"] = float(self.measured)
-        row["passed"] = bool(self.passed)
+        row["passed"] = self.passed
         return row
+
+    def status(self):
+        """"PASS", "FAIL" or "INFO", as the CLI and the report print it."""
+        if not self.judged:
+            return "INFO"
+        return "PASS" if self.passed else "FAIL"
+
+
+def all_passed(checks):
+    """True when every judged check passed (info rows are not verdicts)."""
+    return all(c.passed for c in checks if c.judged)
+
+
+def from_row(row):
+    """A Check back from a stored row (metrics.json, results.csv): ``passed`` is recomputed."""
+    fields = {k: row[k] for k in ("check", "measured", "expected", "tolerance", "units",
+                                  "reference", "kind", "case") if k in row}
+    for key in ("measured", "expected", "tolerance"):
+        fields[key] = float("nan") if fields.get(key) is None else float(fields[key])
+    return Check(**fields)
 
 
 def upper_bound(check, measured, limit, units, reference, expected=0.0):
@@ -70,7 +97,7 @@ def relative(check, measured, expected, tolerance, units, reference):
 
 
 def info(check, measured, units, reference, error=float("nan"), expected=float("nan")):
-    """A measured value for the record (always 'passes'); error goes in the tolerance column."""
+    """A measured value for the record (not a verdict); error goes in the tolerance column."""
     return Check(check, float(measured), expected, error, units, reference, "info")
 
 

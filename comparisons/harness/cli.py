@@ -41,8 +41,12 @@ def _run(args):
     out = Path(args.out) if args.out else Path("runs") / args.scene
     _, checks, summary = run_scene(scene, _parse_sets(args.set), out, ic=args.ic)
     for c in checks:
-        print(f"{'PASS' if c.passed else 'FAIL'}  {c.check}: {c.measured:.6g} "
-              f"(expected {c.expected:.6g}, tolerance {c.tolerance:.6g} {c.units})")
+        if c.judged:
+            print(f"{c.status()}  {c.check}: {c.measured:.6g} "
+                  f"(expected {c.expected:.6g}, tolerance {c.tolerance:.6g} {c.units})")
+        else:
+            print(f"INFO  {c.check}: {c.measured:.6g} {c.units}"
+                  + (f" (+- {c.tolerance:.3g})" if c.tolerance == c.tolerance else ""))
     print(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
           f"{summary['n_particles']} particles -> {out}")
     return 0 if summary["passed"] else 1

@@ -10,18 +10,18 @@ spf.integrator.run, e.g. dt_max) and ``TIERS = {"quick": {case: overrides}, ...}
 """
 
 import dataclasses
-import json
 import platform
 import time
 import typing
 from pathlib import Path
 
-import numpy as np
-
 import spf
 from spf.integrator import run
 from spf.physics import Hydro
 from spf.snapshot import git_revision, read_snapshot, write_snapshot
+
+from ..common import checks as checks_module
+from ..common.jsonio import write_json
 
 
 class SceneError(Exception):
@@ -106,11 +106,10 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     out = Path(out_dir) if out_dir is not None else None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "params.json").write_text(json.dumps(
-            {"scene": scene.NAME, "case": case, "parameters": parameters, "code": info,
-             "metrics_version": getattr(scene, "METRICS_VERSION", 0),
-             "initial_conditions": str(ic) if ic else "generated"},
-            indent=2, default=str))
+        write_json(out / "params.json",
+                   {"scene": scene.NAME, "case": case, "parameters": parameters, "code": info,
+                    "metrics_version": getattr(scene, "METRICS_VERSION", 0),
+                    "initial_conditions": str(ic) if ic else "generated"})
     counter = [0]
 
     def on_output(state):
@@ -129,19 +128,12 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
                "wall_s": wall, "steps": result.steps, "n_particles": result.particles.n,
                "neighbour_pairs": result.neighbour_pairs, "git_revision": info["git_revision"],
-               "passed": all(c.passed for c in checks)}
+               "judged_checks": sum(c.judged for c in checks),
+               "passed": checks_module.all_passed(checks)}
     if out is not None:
         if hasattr(scene, "figure"):
             figure = scene.figure(result, p, out)
             if figure is not None:
                 summary["figure"] = str(Path(figure).name)
-        (out / "metrics.json").write_text(json.dumps(summary, indent=2, default=_json_default))
+        write_json(out / "metrics.json", summary)
     return result, checks, summary
-
-
-def _json_default(value):
-    if isinstance(value, (np.floating, np.integer)):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return str(value)

@@ -13,12 +13,15 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..common.checks import Check, unjudged
+from ..common.checks import from_row, unjudged
+from ..common.jsonio import dumps, plain, write_atomic
 from .registry import get_scene, scene_names
 from .runner import params_dict, resolve_params, run_scene
 from spf.snapshot import git_revision
 
-RESULT_COLUMNS = ["scene", "case", "check", "measured", "expected", "tolerance", "units",
+# kind: upper_bound | absolute | relative | lower_bound | info (comparisons.common.checks);
+# passed is empty for info rows, which are measured values, not verdicts.
+RESULT_COLUMNS = ["scene", "case", "check", "kind", "measured", "expected", "tolerance", "units",
                   "passed", "reference"]
 TIERS = ("quick", "full")
 
@@ -44,8 +47,8 @@ def stored_summary(scene, overrides, run_dir):
     if not (metrics.exists() and params.exists()):
         return None
     p = resolve_params(scene, overrides)
-    wanted = json.loads(json.dumps(params_dict(p), default=str))
-    defaults = json.loads(json.dumps(params_dict(scene.Params()), default=str))
+    wanted = plain(params_dict(p))
+    defaults = plain(params_dict(scene.Params()))
     stored = json.loads(params.read_text()).get("parameters", {})
     for key, value in wanted.items():
         if key in stored:
@@ -87,8 +90,7 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                 log(f"[spf verify] {scene.NAME} / {case}: stored result reused")
                 if stored_metrics_version(run_dir) < getattr(scene, "METRICS_VERSION", 0):
                     stale.append(f"{scene.NAME} / {case}")
-                checks = [Check(**{k: v for k, v in row.items() if k != "passed"})
-                          for row in summary["checks"]]
+                checks = [from_row(row) for row in summary["checks"]]
             elif stored_only:
                 not_run.append(f"{scene.NAME} / {case}")
                 continue
@@ -101,14 +103,14 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
             if hasattr(scene, "case_is_judged") and not scene.case_is_judged(overrides):
                 checks = [unjudged(c, "one realisation of several, judged in the tier checks")
                           for c in checks]
-                summary["passed"] = True
+                summary["passed"] = None
                 summary["judged"] = False
             summary["out_dir"] = str(run_dir.relative_to(out))
             summary["overrides"] = dict(overrides)
             summaries.append(summary)
             scene_summaries.append(summary)
             rows += [_row(scene, c) for c in checks]
-            status = "PASS" if summary["passed"] else "FAIL"
+            status = {True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]]
             log(f"[spf verify] {scene.NAME} / {case}: {status} "
                 f"({summary['wall_s']:.1f} s, {summary['steps']} steps)")
         # Optional hook: checks across a scene's cases (e.g. convergence orders over a ladder).
@@ -117,7 +119,8 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                          scene.tier_checks(scene_summaries)]
             rows += tier_rows
             log(f"[spf verify] {scene.NAME} / tier checks: "
-                f"{sum(r['passed'] for r in tier_rows)}/{len(tier_rows)} passed")
+                f"{sum(r['passed'] is True for r in tier_rows)}/"
+                f"{sum(r['kind'] != 'info' for r in tier_rows)} passed")
         if hasattr(scene, "tier_markdown") and scene_summaries:
             markdown[scene.NAME] = scene.tier_markdown(scene_summaries)
         if hasattr(scene, "tier_figure") and scene_summaries:
@@ -125,8 +128,8 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
             if path is not None:
                 summaries.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
                                   "out_dir": ".", "figure": Path(path).name})
-    table = pd.DataFrame(rows, columns=RESULT_COLUMNS + ["kind"])
-    table[RESULT_COLUMNS].to_csv(out / "results.csv", index=False)
+    table = pd.DataFrame(rows, columns=RESULT_COLUMNS)
+    write_atomic(out / "results.csv", table.to_csv(index=False))
     total = time.perf_counter() - start
     discussions = {scene.NAME: scene.DISCUSSION for scene in scenes if hasattr(scene, "DISCUSSION")}
     for name, text in markdown.items():
@@ -142,10 +145,10 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                                         + "; ".join(not_run) + ".")
     (out / "report.md").write_text(_report(tier, table, summaries, total, discussions))
     (out / "report.html").write_text(_report_html(tier, table, summaries, total, discussions, out))
-    (out / "summary.json").write_text(json.dumps(
-        {"tier": tier, "wall_s": total, "git_revision": git_revision(), "runs": summaries},
-        indent=2, default=str))
-    return (bool(table["passed"].all()) and not not_run) if len(table) else False, out
+    write_atomic(out / "summary.json", dumps(
+        {"tier": tier, "wall_s": total, "git_revision": git_revision(), "runs": summaries}))
+    judged = table[table["kind"] != "info"]
+    return (bool(judged["passed"].astype(bool).all()) and not not_run) if len(judged) else False, out
 
 
 def _status(row):
@@ -157,7 +160,7 @@ def _status(row):
 def _row(scene, check, default_case=""):
     row = check.row()
     row["case"] = row["case"] or default_case
-    return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}, "kind": row["kind"]}
+    return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}}
 
 
 def _timing(summaries, total):
@@ -172,13 +175,13 @@ def _by_scene(table):
     """[(scene, judged checks, passed)] in the table's order of scenes."""
     judged = table[table["kind"] != "info"]
     return [(scene, int((judged["scene"] == scene).sum()),
-             int(judged.loc[judged["scene"] == scene, "passed"].sum()))
+             int(judged.loc[judged["scene"] == scene, "passed"].astype(bool).sum()))
             for scene in dict.fromkeys(table["scene"])]
 
 
 def _report(tier, table, summaries, total, discussions=None):
     judged = table[table["kind"] != "info"]
-    n_pass = int(judged["passed"].sum())
+    n_pass = int(judged["passed"].astype(bool).sum())
     lines = [f"# spf verification report ({tier} tier)", "",
              f"- git revision: `{git_revision()}`",
              f"- checks passed: {n_pass} / {len(judged)} (plus {len(table) - len(judged)} "
@@ -243,7 +246,7 @@ def _report_html(tier, table, summaries, total, discussions, out):
              "img{max-width:100%}</style></head><body>",
              f"<h1>spf verification report ({esc(tier)} tier)</h1>",
              f"<p>git revision <code>{esc(git_revision())}</code>; checks passed "
-             f"{int(judged['passed'].sum())} / {len(judged)}; {esc(_timing(summaries, total))}</p>",
+             f"{int(judged['passed'].astype(bool).sum())} / {len(judged)}; {esc(_timing(summaries, total))}</p>",
              "<table><tr><th>scene</th><th>judged checks</th><th>PASS</th><th>FAIL</th></tr>"]
     parts += [f"<tr><td>{esc(scene)}</td><td>{n}</td><td>{passed}</td><td>{n - passed}</td></tr>"
               for scene, n, passed in _by_scene(table)]
