@@ -18,13 +18,11 @@ from spf.symmetrisation import SYMMETRISATIONS
 # round-off, ~1e-16 per operation over ~1e5 accumulations, relative to sum m |v_x|.
 MOMENTUM_ROUND_OFF = 1e-12
 
-SOD_L1_CHECKS = tuple(f"L1 {field} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
-                      for field in sod.FIELDS)
-SOD_L1_REASON = ("spf's Sod L1 is behind SWIFT minimal SPH: at 64, rho and P are 15 % above "
-                 "SWIFT's; at 32 all three exceed SWIFT's 64 values scaled by SWIFT's own order")
-SEDOV_QUICK_FAILING = ("L1 density in 0.2 < r/R < 1.2",)
-SEDOV_QUICK_REASON = ("at 16^3 (R/h = 4.8) the shell is smeared over ~2h = 0.4 R; its density "
-                      "L1 is no better than that of no blast at all")
+SOD_L1_FAILING = tuple(f"L1 {field} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
+                       for field in ("density", "pressure"))
+SOD_L1_REASON = ("on the particles SWIFT ran from, spf's Sod density and pressure L1 at 32 are "
+                 "1.14x SWIFT minimal's, beyond the 4 % and 1 % by which SWIFT's two schemes "
+                 "differ (the peer rule); at 64 rho is 1.14x and P 1.09x")
 
 
 @functools.lru_cache(maxsize=None)
@@ -49,26 +47,23 @@ def test_soundwave_quick_case_passes(case):
     assert not failures(checks)
 
 
-def test_sod_quick_case_passes_apart_from_l1_ceilings():
+def test_sod_quick_case_passes_apart_from_density_and_pressure_l1():
     checks, _ = run("sod", quick_case(sod, "res32"))
-    assert not failures(checks, exclude=SOD_L1_CHECKS)
+    assert not failures(checks, exclude=SOD_L1_FAILING)
+    velocity = f"L1 velocity in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
+    assert checks[velocity].judged  # the peer rule judges every field at 32
 
 
 @pytest.mark.xfail(strict=True, reason=SOD_L1_REASON)
-def test_sod_quick_l1_within_swift_scaled_ceilings():
+def test_sod_quick_density_and_pressure_l1_within_the_peer_rule():
     checks, _ = run("sod", quick_case(sod, "res32"))
-    assert not failures({name: checks[name] for name in SOD_L1_CHECKS})
+    assert not failures({name: checks[name] for name in SOD_L1_FAILING})
 
 
-def test_sedov_quick_case_passes_apart_from_density_l1():
-    checks, _ = run("sedov", quick_case(sedov, "res16"))
-    assert not failures(checks, exclude=SEDOV_QUICK_FAILING)
-
-
-@pytest.mark.xfail(strict=True, reason=SEDOV_QUICK_REASON)
-def test_sedov_quick_density_l1_beats_no_blast():
-    checks, _ = run("sedov", quick_case(sedov, "res16"))
-    assert not failures({name: checks[name] for name in SEDOV_QUICK_FAILING})
+def test_sedov_quick_case_passes_against_swift_on_the_same_particles():
+    checks, _ = run("sedov", quick_case(sedov, "res32"))
+    assert not failures(checks)
+    assert sum(name.endswith("vs SWIFT at 32") for name in checks) == 6
 
 
 @pytest.mark.parametrize("symmetrisation", list(SYMMETRISATIONS))
@@ -79,12 +74,6 @@ def test_sod_keeps_momentum_to_round_off_for_each_symmetrisation(symmetrisation)
     checks, _ = run("sod", tuple(sorted(overrides.items())))
     assert checks["net momentum / sum m|v_x|"].measured < MOMENTUM_ROUND_OFF
     assert checks["shock position"].passed  # the tube ran to t = 0.2 and made its shock
-
-
-@pytest.mark.slow
-def test_sedov_32_no_worse_than_swift():
-    checks, _ = run("sedov", (("resolution", 32),))
-    assert not failures(checks)
 
 
 @pytest.mark.slow

@@ -172,14 +172,3 @@ def test_console_script_help():
         result = subprocess.run([sys.executable, "-m", "comparisons.harness.cli", *command, "--help"],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and "usage" in result.stdout
-
-
-def test_stored_runs_record_their_metrics_version(tmp_path):
-    import json
-
-    from comparisons.harness.verify import stored_metrics_version
-
-    (tmp_path / "params.json").write_text(json.dumps({"parameters": {}}))
-    assert stored_metrics_version(tmp_path) == 0  # runs from before versions were recorded
-    (tmp_path / "params.json").write_text(json.dumps({"metrics_version": 3}))
-    assert stored_metrics_version(tmp_path) == 3

@@ -1,8 +1,9 @@
 """A disk cache of scene end states (relaxed glasses, relaxed clumps), keyed by parameters.
 
-A cached state is a snapshot named after the scene and a hash of its resolved parameters plus
-the scene's ``CACHE_VERSION``, so changing any parameter (or the relaxation recipe) makes a new
-entry and no scene ever recomputes a state it already has.
+A cached state is a snapshot named after the scene and a hash of its resolved parameters, the
+scene's ``CACHE_VERSION`` and the content hash of the code that makes it, so changing any
+parameter, the relaxation recipe or the engine makes a new entry, and no scene ever recomputes a
+state it already has.
 """
 
 import hashlib
@@ -19,7 +20,12 @@ def cache_dir():
 
 
 def cache_key(scene, p):
+    """Hash of the scene, its CACHE_VERSION, its resolved parameters and the content hash of the
+    code that makes the state (harness/provenance.py): a state made by other code is not reused."""
+    from ..harness.provenance import code_hash
+
     text = json.dumps({"scene": scene.NAME, "version": getattr(scene, "CACHE_VERSION", 0),
+                       "code_hash": code_hash(scene.__name__),
                        **{k: getattr(p, k) for k in p.__dataclass_fields__}},
                       sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]

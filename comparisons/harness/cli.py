@@ -53,13 +53,21 @@ def _run(args):
 
 
 def _verify(args):
-    from .verify import verify
+    from .verify import StoredRunError, verify
 
-    ok, out = verify(args.tier, args.only, args.out, resume=args.resume,
-                     stored_only=args.stored_only)
-    print(f"report: {out / 'report.md'}  results: {out / 'results.csv'}  "
-          f"{'ALL PASSED' if ok else 'SOME CHECKS FAILED'}")
-    return 0 if ok else 1
+    try:
+        outcome = verify(args.tier, args.only, args.out, resume=args.resume,
+                         stored_only=args.stored_only, source=args.source, jobs=args.jobs,
+                         executor=args.executor, scheduler=args.scheduler)
+    except StoredRunError as error:
+        print(f"spf: error: {error}", file=sys.stderr)
+        return EXIT_USAGE
+    if outcome.status == 2:
+        print(f"spf: error: {outcome.message}", file=sys.stderr)
+        return EXIT_USAGE
+    print(f"report: {outcome.out / 'report.md'}  results: {outcome.out / 'results.csv'}  "
+          f"{'ALL PASSED' if outcome.status == 0 else 'SOME CHECKS FAILED'} ({outcome.message})")
+    return outcome.status
 
 
 def _compare(args):
@@ -102,18 +110,34 @@ def build_parser():
     p.set_defaults(func=_run)
     p = sub.add_parser("verify", help="run the verification report",
                        description="Run every scene of a tier and write DIR/results.csv (one row "
-                                   "per check) and DIR/report.md. Exit code 0 only if every "
-                                   "check passed.")
-    p.add_argument("--tier", choices=("quick", "full"), default="quick",
-                   help="quick: low resolution, minutes; full: resolution ladders, hours")
+                                   "per check), DIR/report.md and DIR/report.html. A stored run "
+                                   "is reused (--resume, --stored-only) only when its parameters "
+                                   "and the hash of the code that made it match. Exit code 0 if "
+                                   "every check passed, 1 if one failed or a case is missing, "
+                                   "2 if the tier ran no checks.")
+    p.add_argument("--tier", choices=("quick", "full", "stress", "ablation"), default="quick",
+                   help="quick: low resolution, minutes; full: resolution ladders and the "
+                        "paper's models, hours; stress: numerical stability; ablation: the "
+                        "drag suite's unstated choices")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
     p.add_argument("--out", metavar="DIR", help="output folder (default reports/TIER)")
     p.add_argument("--resume", action="store_true",
                    help="reuse finished cases in DIR whose stored parameters match (the full "
                         "tier takes hours; an interrupted run picks up where it stopped)")
     p.add_argument("--stored-only", action="store_true",
-                   help="run nothing: build the report from the stored cases in DIR and list "
-                        "the cases not yet run")
+                   help="run nothing: build the report from the stored cases in --from (default "
+                        "reports/TIER) into --out (default reports/TIER-rebuilt, never the "
+                        "committed report unless --out names it); cases whose parameters or "
+                        "code hash differ are listed as stale and left out of the verdicts")
+    p.add_argument("--from", dest="source", metavar="DIR",
+                   help="with --stored-only: the folder holding the stored runs")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="run N cases at once in separate processes, one numba thread each "
+                        "(default 1)")
+    p.add_argument("--executor", choices=("local", "dask"), default="local",
+                   help="local processes (default) or a dask.distributed cluster")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="with --executor dask: the scheduler's address (tcp://host:8786)")
     p.set_defaults(func=_verify)
     p = sub.add_parser("compare-symmetrisation",
                        help="run one scene under several force symmetrisations, side by side",

@@ -10,7 +10,7 @@ from typing import Any, Protocol, runtime_checkable
 REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
             "metrics")
 OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
-            "tier_figure", "case_is_judged", "discussion")
+            "tier_figure", "case_is_judged", "discussion", "claims")
 
 
 @runtime_checkable
@@ -45,6 +45,7 @@ OptionalHooks = {
     "tier_figure": "tier_figure(summaries, out_dir) -> path | None",
     "case_is_judged": "case_is_judged(overrides) -> bool: False for extra realisations",
     "discussion": "discussion(summaries, rows) -> str: report prose filled from the data",
+    "claims": "claims(summaries, rows) -> [harness.claims.Claim]: the report's first page",
 }
 
 

@@ -2,18 +2,18 @@
 
 import importlib
 
-SCENE_MODULES = {
-    "glass": "comparisons.scenes.glass",
-    "clump_relax": "comparisons.scenes.clump_relax",
-    "clump_stability": "comparisons.scenes.clump_stability",
-    "drag_fixed": "comparisons.scenes.drag_fixed",
-    "drag_decelerating": "comparisons.scenes.drag_decelerating",
+SCENE_MODULES = {  # in the order spf verify runs them and the report lists them
     "soundwave": "comparisons.scenes.soundwave",
     "sod": "comparisons.scenes.sod",
     "sedov": "comparisons.scenes.sedov",
     "gravity_forces": "comparisons.scenes.gravity_forces",
     "gravity_periodic": "comparisons.scenes.gravity_periodic",
     "gravity_orbits": "comparisons.scenes.gravity_orbits",
+    "glass": "comparisons.scenes.glass",
+    "clump_relax": "comparisons.scenes.clump_relax",
+    "clump_stability": "comparisons.scenes.clump_stability",
+    "drag_fixed": "comparisons.scenes.drag_fixed",
+    "drag_decelerating": "comparisons.scenes.drag_decelerating",
 }
 
 

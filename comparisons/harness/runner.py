@@ -22,6 +22,7 @@ from spf.snapshot import git_revision, read_snapshot, write_snapshot
 
 from ..common import checks as checks_module
 from ..common.jsonio import write_json
+from .provenance import provenance
 
 
 class SceneError(Exception):
@@ -77,10 +78,13 @@ def params_dict(p):
     return {f.name: getattr(p, f.name) for f in dataclasses.fields(p)}
 
 
-def code_info(specs):
-    """Provenance of a run: version, revision and the hydro choices that define the scheme."""
+def code_info(specs, scene=None):
+    """Provenance of a run: version, revision, whether the tree was clean, the content hash of
+    the code behind the scene (harness/provenance.py), and the hydro choices of the scheme."""
     info = {"spf_version": spf.__version__, "git_revision": git_revision(),
             "python": platform.python_version()}
+    if scene is not None:
+        info.update(provenance(scene.__name__))
     for spec in specs:
         if isinstance(spec, Hydro):
             info.update(kernel=spec.kernel, symmetrisation=spec.symmetrisation,
@@ -101,7 +105,7 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     else:
         particles, box, units = scene.initial_conditions(p)
     specs = scene.physics(p)
-    info = code_info(specs)
+    info = code_info(specs, scene)
     parameters = params_dict(p)
     out = Path(out_dir) if out_dir is not None else None
     if out is not None:
@@ -128,6 +132,8 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
                "wall_s": wall, "steps": result.steps, "n_particles": result.particles.n,
                "neighbour_pairs": result.neighbour_pairs, "git_revision": info["git_revision"],
+               "revision": info["revision"], "clean": info["clean"],
+               "code_hash": info["code_hash"], "parameters": parameters,
                "judged_checks": sum(c.judged for c in checks),
                "passed": checks_module.all_passed(checks)}
     if out is not None:

@@ -83,15 +83,55 @@ class Params:
             raise ValueError(f"n_particles must be >= 2, got {self.n_particles!r}")
 
 
-DISCUSSION = """
-The direct solver and REBOUND's basic gravity evaluate the same Plummer pair law, so their
-per-particle forces agree to rounding (the order of summation is all that differs), and the net
-force of the direct sum is rounding too. The tree's error is its multipole truncation: it falls
-steeply as the opening angle shrinks, and the rows for theta = 0.3..1.0 show the price of a
-larger angle. The default theta is judged against issue 4's targets (median 1e-3, 99th
-percentile 1e-2); the cuspy Hernquist sphere, whose centre is far denser than the Plummer core,
-tests that the opening criterion copes with a strong density contrast.
-"""
+def discussion(summaries, rows):
+    """Report prose, every number taken from the rows."""
+    from ..harness.claims import select
+
+    direct = [r["measured"] for r in select(rows, check="direct vs REBOUND: max relative force "
+                                                         "error")]
+    if not direct:
+        return ""
+    text = [f"The direct solver and REBOUND's basic gravity evaluate the same Plummer pair law: "
+            f"their largest per-particle difference is {max(direct):.1e} of the force over "
+            f"{len(direct)} spheres, rounding, since only the order of summation differs. The "
+            "tree's error is its multipole truncation:"]
+    for case in dict.fromkeys(r["case"] for r in rows):
+        medians = {r["check"]: r["measured"] for r in select(rows, case=case)
+                   if r["check"].startswith("tree theta = ") and "median" in r["check"]}
+        if medians:
+            values = sorted((float(k.split("= ")[1].split(":")[0]), v)
+                            for k, v in medians.items())
+            text.append(f"in {case} the median error grows from {values[0][1]:.1e} at theta = "
+                        f"{values[0][0]:g} to {values[-1][1]:.1e} at theta = {values[-1][0]:g};")
+    text.append("the default opening angle is judged against issue 4's targets (median 1e-3, "
+                "99th percentile 1e-2), and the cuspy Hernquist sphere tests the opening "
+                "criterion against a strong density contrast.")
+    return " ".join(text)
+
+
+def claims(summaries, rows):
+    from ..harness.claims import VERIFICATION, figure_of, from_rows, select
+
+    direct = (select(rows, check="direct vs REBOUND: max relative force error")
+              + select(rows, check="direct: |net force| / mean particle force"))
+    tree = [r for r in rows if r["check"].startswith("tree (default theta") and r["kind"] != "info"]
+    figure, caption = figure_of(summaries, summaries[0]["case"]) if summaries else (None, "")
+    out = []
+    if direct:
+        worst = max(r["measured"] for r in direct if "REBOUND" in r["check"])
+        out.append(from_rows(VERIFICATION, "Gravity: direct summation equals REBOUND's", direct,
+                             NAME, reference=f"per-particle force difference <= "
+                                             f"{REBOUND_RELATIVE_TOLERANCE:g} (issue 4)",
+                             measured=f"{worst:.1e}"))
+    if tree:
+        medians = [r["measured"] for r in tree if "median" in r["check"]]
+        out.append(from_rows(VERIFICATION, "Gravity: tree forces within the targets", tree, NAME,
+                             reference=f"median <= {TREE_MEDIAN_TOLERANCE:g}, 99th percentile "
+                                       f"<= {TREE_P99_TOLERANCE:g} against REBOUND (issue 4)",
+                             measured=f"median {max(medians):.1e} (worst sphere)",
+                             figure=figure, caption=caption))
+    return out
+
 
 
 TIERS = {

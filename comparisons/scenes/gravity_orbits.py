@@ -95,17 +95,53 @@ class Params:
         return tuple(sorted({int(round(k * self.n_steps / n)) for k in range(n + 1)}))
 
 
-DISCUSSION = """
-spf's kick-drift-kick and REBOUND's drift-kick-drift leapfrog are the same symplectic map seen at
-different half steps. Started from the same state they differ by O(dt^3) per step, which the
-system's chaos then amplifies (the "same start" rows: of order 1e-4 of the system's size after
-a few crossing times, growing by e every ~0.85 t_cr). Started half a step apart (REBOUND from
-x0 + dt/2 v_1/2, v_1/2), they produce the same discrete trajectory, and what differs is only the
-rounding of two codes' sums, amplified by the same chaos: the "conjugate start" rows stay ten
-orders of magnitude below the same-start ones, and under the envelope eps_mach exp(lambda t) /
-(lambda dt) of one rounding per step grown at the measured Lyapunov rate. Both conserve the
-softened energy to a few 1e-6, as a second-order scheme at ~360 steps per crossing time should.
-"""
+def discussion(summaries, rows):
+    """Report prose, every number taken from the rows."""
+    from ..harness.claims import select
+
+    parts = []
+    for s in summaries:
+        case = s["case"]
+        same = [r for r in select(rows, case=case) if r["check"].endswith(", same start")
+                and r["check"].startswith("t = ")]
+        conjugate = [r for r in select(rows, case=case)
+                     if r["check"].endswith(", conjugate start") and r["check"].startswith("t = ")]
+        growth = select(rows, case=case, check="growth rate of rms|x_spf - x_REBOUND|, same "
+                                                "start")
+        energy = select(rows, case=case, check="spf: max |E(t)/E(0) - 1|")
+        if not (same and conjugate):
+            continue
+        gap = np.log10(same[-1]["measured"] / conjugate[-1]["measured"])
+        text = (f"In {case}, started from the same state, spf's kick-drift-kick and REBOUND's "
+                f"drift-kick-drift leapfrog are {same[-1]['measured']:.1e} apart at the end "
+                f"({same[-1]['check'].split(':')[0]})")
+        if growth and growth[0]["measured"] > 0:
+            text += (f", the difference growing by e every {1.0 / growth[0]['measured']:.2g} "
+                     "Henon times through the system's chaos")
+        text += (f"; started half a step apart, the same discrete map, they differ by "
+                 f"{conjugate[-1]['measured']:.1e}, {gap:.0f} orders of magnitude less, and stay "
+                 "under the envelope of one rounding per step grown at the measured Lyapunov "
+                 "rate.")
+        if energy:
+            text += f" spf conserves the softened energy to {energy[0]['measured']:.1e}."
+        parts.append(text)
+    return "\n\n".join(parts)
+
+
+def claims(summaries, rows):
+    from ..harness.claims import VERIFICATION, figure_of, from_rows
+
+    judged = [r for r in rows if r["kind"] != "info"]
+    if not judged:
+        return []
+    figure, caption = figure_of(summaries, summaries[0]["case"])
+    envelope = max(r["measured"] for r in judged if "envelope" in r["check"])
+    return [from_rows(VERIFICATION, "Gravity: orbits agree with REBOUND's leapfrog", judged, NAME,
+                      reference="within the round-off envelope; energy <= "
+                                f"{ENERGY_TOLERANCE:g} (issue 4)",
+                      measured=f"{envelope:.2g} of the envelope", figure=figure,
+                      caption=caption)]
+
 
 
 TIERS = {

@@ -72,15 +72,42 @@ class Params:
             raise ValueError(f"n_particles must be >= {2 * CLUMPS}, got {self.n_particles!r}")
 
 
-DISCUSSION = """
-P3M splits each pair force at the Gaussian scale r_s: the exact erfc pair sum out to r_cut = 6 r_s
-and a TSC mesh for the rest. Its error lives where the mesh carries a part of the force that it
-cannot resolve, near r ~ r_s, and in the erfc tail dropped at r_cut. So the error falls as r_s
-grows in mesh cells (the split ladder), while at a fixed r_s/H the mesh size changes the error
-little (the mesh ladder): n_mesh at fixed r_s/H moves the split and the cutoff with it, trading
-mesh work against pair work rather than accuracy. Clustered particles have a smaller relative
-error than random ones because more of their force comes from close pairs, which are exact.
-"""
+def discussion(summaries, rows):
+    """Report prose, every number taken from the rows."""
+    from ..harness.claims import select
+
+    judged = [r for r in rows if r["kind"] != "info" and "rms" in r["check"]]
+    if not judged:
+        return ""
+    by_case = {r["case"]: r["measured"] for r in judged}
+    text = ("P3M splits each pair force at the Gaussian scale r_s: the exact erfc pair sum out "
+            "to r_cut and a TSC mesh for the rest. Its error lives where the mesh carries a part "
+            "of the force it cannot resolve, near r ~ r_s, and in the erfc tail dropped at "
+            "r_cut. At the defaults the rms relative error against the Ewald sum is "
+            + ", ".join(f"{v:.1e} ({c})" for c, v in by_case.items()) + ".")
+    split = [r for r in rows if r["check"].startswith("r_s = ") and "rms" in r["check"]]
+    if split:
+        first, last = split[0], split[-1]
+        text += (f" Along the split ladder it goes from {first['measured']:.1e} "
+                 f"({first['check'].split(':')[0]}) to {last['measured']:.1e} "
+                 f"({last['check'].split(':')[0]}) in {first['case']}.")
+    return text
+
+
+def claims(summaries, rows):
+    from ..harness.claims import VERIFICATION, figure_of, from_rows
+
+    judged = [r for r in rows if r["kind"] != "info"]
+    if not judged:
+        return []
+    rms = max(r["measured"] for r in judged if "rms" in r["check"])
+    figure, caption = figure_of(summaries, summaries[0]["case"])
+    return [from_rows(VERIFICATION, "Gravity: periodic P3M forces against the Ewald sum", judged,
+                      NAME, reference=f"rms <= {PERIODIC_RMS_TOLERANCE:g}, 99th percentile <= "
+                                      f"{PERIODIC_P99_TOLERANCE:g} (issue 4)",
+                      measured=f"rms {rms:.1e} (worst distribution)", figure=figure,
+                      caption=caption)]
+
 
 
 LADDERS = {"mesh_ladder": (32, 64, 128), "split_ladder": (1.0, 1.25, 1.5, 2.0)}

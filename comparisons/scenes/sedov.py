@@ -10,6 +10,12 @@ Metrics: the shock radius as the centre of the radial bin (0.01 wide, as SWIFT's
 of highest mean density, the peak density (exact: (gamma+1)/(gamma-1) = 4), L1 per particle of
 density, radial velocity and pressure in the shell 0.2 < r/R < 1.2, total energy, and the
 symmetry of the radial momentum.
+
+Peers: the peer rule of the Sod scene (a peer on the same particles at the same resolution,
+times 1 + s, s the relative difference between SWIFT's minimal and SPHENIX schemes in the same
+quantity). At 32^3 both schemes' values are computed here from their snapshots (reference/peers)
+by the same functions that measure spf; at 16^3 and 64^3 only SWIFT minimal's binned peak is
+known (reference/peers README; issue 3), with the spread of 32^3.
 """
 
 from dataclasses import dataclass
@@ -17,13 +23,16 @@ from pathlib import Path
 
 import numpy as np
 
-from reference import sedov
+import functools
+
+from reference import peers, sedov
 from spf.kernels import kernel_id, kernel_w_array
 from spf.particles import Box, Particles
 from spf.physics import Conservation
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles
 from ..common.engine_options import HydroOptions, hydro_spec
 from .glass import cached_glass, tile
 from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_values,
@@ -42,9 +51,10 @@ BIN_WIDTH = 0.01  # issue 3: SWIFT's peer values use radial bins 0.01 wide
 SHELL = (0.2, 1.2)  # issue 3: L1 over 0.2 < r/R < 1.2
 PEAK_DENSITY_EXACT = (GAMMA + 1.0) / (GAMMA - 1.0)  # strong-shock jump
 
-# SWIFT 'minimal' SPH with glass ICs (issue 3): binned density peak at r/R and its height.
-SWIFT_PEAK = {32: {"radius": 0.935, "density": 2.05}, 64: {"radius": 0.964, "density": 2.81}}
-SWIFT_REFERENCE = "SWIFT minimal SPH, SedovBlast_3D, issue 3"
+# SWIFT minimal SPH's binned density peak (r/R and height) where no peer snapshot is kept:
+# 16^3 on spf's particles (reference/peers/README.md), 64^3 on SWIFT's own glass (issue 3).
+SWIFT_PEAK = {16: ({"radius": 0.907, "density": 1.56}, "SWIFT minimal, reference/peers/README.md"),
+              64: ({"radius": 0.964, "density": 2.81}, "SWIFT minimal on its own glass, issue 3")}
 
 # Shock radius: SPH spreads the shock over ~2h and the density peak sits behind the front by
 # about one h; more than one pre-shock h means the blast runs at the wrong speed.
@@ -68,11 +78,22 @@ class Params(HydroOptions):
     resolution: int = 32  # particles per unit length (per side of the unit box)
     glass_n_per_side: int = 16  # the glass tile; resolution must be a multiple of it
     glass_seed: int = 0
+    # "glass": particles from the scene's own glass; "peer": the very particles the peer
+    # code (SWIFT, reference/peers) ran from, at resolution 32
+    initial_particles: str = "glass"
     t_end: float = 0.05
     output_times: tuple = ()
 
+    def __post_init__(self):
+        if self.initial_particles not in INITIAL_PARTICLES:
+            raise ValueError(f"initial_particles must be one of {', '.join(INITIAL_PARTICLES)}, "
+                             f"got {self.initial_particles!r}")
+
 
 def initial_conditions(p):
+    if p.initial_particles == "peer":
+        particles, box = peer_initial_particles("sedov", p.resolution)
+        return particles, box, DIMENSIONLESS
     if p.resolution % p.glass_n_per_side:
         raise ValueError(f"resolution ({p.resolution}) must be a multiple of glass_n_per_side "
                          f"({p.glass_n_per_side}) so that whole glass tiles fill the unit box")
@@ -132,48 +153,114 @@ def density_peak(r, density):
     return float(centres[k]), float(mean[k])
 
 
+def blast(position, velocity, density, pressure, mass, internal_energy, t, energy_start):
+    """What the metrics measure of a blast, from particle arrays (spf's or a peer's alike):
+    the binned peak's radius / R and height, L1 per field in the shell, and |E_end/E_0 - 1|."""
+    radius = sedov.shock_radius(ENERGY, DENSITY, t, GAMMA)
+    offset = periodic_offset(position, CENTRE, (1.0, 1.0, 1.0))
+    r = np.linalg.norm(offset, axis=1)
+    unit = offset / np.maximum(r, 1e-300)[:, None]
+    fields = {"density": density, "radial velocity": np.einsum("ij,ij->i", velocity, unit),
+              "pressure": pressure}
+    exact = dict(zip(FIELDS, sedov.profiles(r, t, ENERGY, DENSITY, GAMMA)))
+    peak_radius, peak_density = density_peak(r, density)
+    shell = (r > SHELL[0] * radius) & (r < SHELL[1] * radius)
+    energy_end = float(np.sum(mass * (internal_energy
+                                      + 0.5 * np.einsum("ij,ij->i", velocity, velocity))))
+    out = {"radius error": abs(1.0 - peak_radius / radius), "peak radius": peak_radius / radius,
+           "peak density": peak_density,
+           "energy change": abs(energy_end / energy_start - 1.0)}
+    out.update({f"L1 {field}": l1_per_particle(fields[field], exact[field], shell)
+                for field in FIELDS})
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def peer_blast(resolution):
+    """{scheme: blast(...)} of the peer snapshots at a resolution ({} when none are kept)."""
+    if peers.path("sedov", resolution) is None:
+        return {}
+    start = peers.load(peers.initial_path("sedov", resolution))
+    energy_start = float(np.sum(start["mass"] * start["internal_energy"]))
+    values = {}
+    for scheme in peers.SCHEMES:
+        s = peers.load(peers.path("sedov", resolution, scheme))
+        values[scheme] = blast(s["position"], s["velocity"], s["density"], s["pressure"],
+                               s["mass"], s["internal_energy"], s["time"], energy_start)
+    return values
+
+
+# The peer-judged quantities: (row name, key in blast(), lower is better?, units).
+PEER_QUANTITIES = (("|1 - r_peak/R|", "radius error", True, "fraction of R"),
+                   ("binned peak density", "peak density", False, "code"),
+                   ("|E_end/E_0 - 1|", "energy change", True, "fraction"),
+                   *((f"L1 {f} in {SHELL[0]} < r/R < {SHELL[1]}", f"L1 {f}", True, "code")
+                     for f in FIELDS))
+
+
+def peer_rows(measured, resolution):
+    """Rows judged by the peer rule (see the module docstring), with spf / SWIFT beside each."""
+    values = peer_blast(resolution)
+    rows = []
+    if values:
+        source = f"{peers.SOURCE}, scored here, same particles"
+    elif resolution in SWIFT_PEAK:
+        peak, source = SWIFT_PEAK[resolution]
+        values = {"minimal": {"radius error": abs(1.0 - peak["radius"]),
+                              "peak density": peak["density"]}}
+    else:
+        return rows
+    spread_source = peer_blast(32)
+    for name, key, lower_is_better, units in PEER_QUANTITIES:
+        if key not in values["minimal"]:
+            continue
+        minimal = values["minimal"][key]
+        other = values.get("sphenix", spread_source.get("sphenix"))
+        reference_minimal = values["minimal"] if "sphenix" in values else spread_source["minimal"]
+        spread = abs(other[key] / reference_minimal[key] - 1.0)
+        where = (f"peer rule: SWIFT minimal {minimal:.4g}, allowance 1 + {spread:.3f} (the spread "
+                 f"of SWIFT's two schemes{'' if 'sphenix' in values else ' at 32^3'}); {source}")
+        if lower_is_better:
+            rows.append(checks.upper_bound(f"{name} vs SWIFT at {resolution}", measured[key],
+                                           minimal * (1.0 + spread), units, where))
+        else:
+            rows.append(checks.lower_bound(f"{name} vs SWIFT at {resolution}", measured[key],
+                                           minimal / (1.0 + spread), units, where,
+                                           expected=PEAK_DENSITY_EXACT))
+        rows.append(checks.info(f"{name}: spf / SWIFT minimal", measured[key] / minimal, "",
+                                f"ranking beside the verdict; {source}"))
+    return rows
+
+
 def metrics(result, p):
     particles = result.particles
     t = result.time
     radius = sedov.shock_radius(ENERGY, DENSITY, t, GAMMA)
-    r, unit, fields = radial_fields(particles)
-    exact = dict(zip(FIELDS, sedov.profiles(r, t, ENERGY, DENSITY, GAMMA)))
-    peak_radius, peak_density = density_peak(r, particles.density)
-    h_ambient = float(np.median(particles.smoothing_length[r > 1.3 * radius]))
-    rows = [checks.absolute(
-        "shock radius r_peak/R", peak_radius / radius, 1.0,
-        SHOCK_RADIUS_TOLERANCE_H * h_ambient / radius, "fraction of R",
-        f"within {SHOCK_RADIUS_TOLERANCE_H:g} ambient h of R = {radius:.5f} (Sedov 1959)")]
-    if p.resolution in SWIFT_PEAK:
-        swift = SWIFT_PEAK[p.resolution]
-        rows += [
-            checks.upper_bound(f"|1 - r_peak/R| vs SWIFT at {p.resolution}",
-                               abs(1.0 - peak_radius / radius), abs(1.0 - swift["radius"]),
-                               "fraction of R", f"no worse than {SWIFT_REFERENCE} "
-                               f"(r/R = {swift['radius']})"),
-            checks.lower_bound(f"peak density vs SWIFT at {p.resolution}", peak_density,
-                               swift["density"], "code", f"no worse than {SWIFT_REFERENCE}; "
-                               f"exact {PEAK_DENSITY_EXACT:g}", expected=PEAK_DENSITY_EXACT),
-        ]
-    else:
-        rows.append(checks.lower_bound(
-            "peak density", peak_density, DENSITY, "code",
-            f"a compressed shell above the ambient rho0 (exact {PEAK_DENSITY_EXACT:g}); no peer "
-            "value at this resolution", expected=PEAK_DENSITY_EXACT))
-    shell = (r > SHELL[0] * radius) & (r < SHELL[1] * radius)
-    null = {"density": np.full(r.shape, DENSITY), "radial velocity": np.zeros(r.shape),
-            "pressure": np.full(r.shape, PRESSURE)}
-    for field in FIELDS:
-        rows.append(checks.upper_bound(
-            f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}",
-            l1_per_particle(fields[field], exact[field], shell),
-            l1_per_particle(null[field], exact[field], shell), "code",
-            "ceiling: L1 of the undisturbed ambient gas (no blast at all); no peer value"))
+    r, _, _ = radial_fields(particles)
     conservation = result.records["conservation"]
     energy = conservation["kinetic"] + conservation["thermal"]
+    measured = blast(particles.position, particles.velocity, particles.density,
+                     particles.pressure, particles.mass, particles.internal_energy, t, energy[0])
+    h_ambient = float(np.median(particles.smoothing_length[r > 1.3 * radius]))
+    rows = [checks.absolute(
+        "shock radius r_peak/R", measured["peak radius"], 1.0,
+        SHOCK_RADIUS_TOLERANCE_H * h_ambient / radius, "fraction of R",
+        f"within {SHOCK_RADIUS_TOLERANCE_H:g} ambient h of R = {radius:.5f} (Sedov 1959)")]
+    rows += peer_rows(measured, p.resolution)
+    if not any(row.check.startswith("binned peak density") for row in rows):
+        rows.append(checks.lower_bound(
+            "peak density", measured["peak density"], DENSITY, "code",
+            f"a compressed shell above the ambient rho0 (exact {PEAK_DENSITY_EXACT:g}); no peer "
+            "value at this resolution", expected=PEAK_DENSITY_EXACT))
+    for field in FIELDS:
+        name = f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}"
+        if not any(row.check.startswith(name) for row in rows):
+            rows.append(checks.info(name, measured[f"L1 {field}"], "code",
+                                    "no peer value at this resolution"))
     rows.append(checks.upper_bound(
         "total energy drift", abs(energy[-1] - energy[0]) / energy[0], ENERGY_TOLERANCE,
         "fraction", "pair-symmetric SPH conserves energy; KDK error only"))
+    _, unit, fields = radial_fields(particles)
     momentum = np.abs((particles.mass[:, None] * particles.velocity).sum(axis=0)).max()
     radial_momentum = particles.mass * fields["radial velocity"]
     rows.append(checks.upper_bound(
@@ -223,8 +310,59 @@ def figure(result, p, out_dir):
                           f"{ref['shock_radius']:.4f} dotted)", ncols=2)
 
 
+def claims(summaries, rows):
+    """First-page rows: the blast against SWIFT on the same particles per resolution, the
+    shock radius, energy and momentum, and (full tier) the L1 orders."""
+    from ..harness.claims import VERIFICATION, figure_of, from_rows, ratio_text, select
+
+    out = []
+    for s in summaries:
+        case = s["case"]
+        peer = [r for r in select(rows, case=case) if " vs SWIFT at " in r["check"]]
+        figure, caption = figure_of(summaries, case)
+        resolution = s["parameters"]["resolution"]
+        if peer:
+            shown = {"peak r/R": "|1 - r_peak/R|", "peak rho": "binned peak density",
+                     "|dE/E|": "|E_end/E_0 - 1|", "L1 rho": "L1 density in"}
+            pairs = {}
+            for label, start in shown.items():
+                value = [r for r in peer if r["check"].startswith(start)]
+                ratio = [r for r in select(rows, case=case, contains="spf / SWIFT minimal")
+                         if r["check"].startswith(start)]
+                pairs[label] = (value[0] if value else None, ratio[0] if ratio else None)
+            out.append(from_rows(
+                VERIFICATION, f"Sedov, {resolution}^3: shock radius, peak density, energy and "
+                "L1 no worse than SWIFT's (peer rule)", peer, NAME,
+                reference="SWIFT minimal on the same particles, allowance: the spread of "
+                          "SWIFT's two schemes", measured=ratio_text(rows, pairs),
+                figure=figure, caption=caption))
+    radius = select(rows, check="shock radius r_peak/R")
+    if radius:
+        out.append(from_rows(VERIFICATION, "Sedov: the shock at the similarity radius", radius,
+                             NAME, reference="within one ambient h of R (Sedov 1959)"))
+    conserved = (select(rows, check="total energy drift")
+                 + select(rows, check="net momentum / sum m|v_r|")
+                 + select(rows, check="octant spread of radial momentum"))
+    if conserved:
+        out.append(from_rows(VERIFICATION, "Sedov: energy and momentum conserved, blast "
+                             "spherical", conserved, NAME,
+                             reference=f"energy drift <= {ENERGY_TOLERANCE:g}, momentum "
+                                       f"<= {MOMENTUM_ROUND_OFF:g}, octants within "
+                                       f"{OCTANT_SPREAD_TOLERANCE:g}"))
+    orders = select(rows, contains=" order ", case="tier")
+    if orders:
+        out.append(from_rows(VERIFICATION, "Sedov: L1 converges with resolution", orders, NAME,
+                             reference=f"order >= {MINIMUM_L1_ORDER} (shock-limited first "
+                                       "order)",
+                             measured=", ".join(f"{r['check']}: {r['measured']:.2f}"
+                                                for r in orders)))
+    return out
+
+
 TIERS = {
-    "quick": {"res16": {"resolution": 16}},  # 32^3 takes ~1 min on 2 cores: full tier only
-    "full": {"res16": {"resolution": 16}, "res32": {"resolution": 32},
+    # 32^3, where both spf and SWIFT resolve the shell, from the particles SWIFT ran from
+    "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
+    "full": {"res16": {"resolution": 16},
+             "res32": {"resolution": 32, "initial_particles": "peer"},
              "res64": {"resolution": 64}},
 }

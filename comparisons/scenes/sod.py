@@ -10,22 +10,30 @@ mirrored interface (reaching 0.258 and 1.650) do not enter, so the one exact Rie
 
 Metrics (SPHENIX, Borrow et al. 2022 sec. 5.1): L1 per particle of density, x-velocity and
 pressure in the window, in total and in +-0.05 windows around each wave; the shock position;
-the pressure blip at the contact; total momentum. Peer values: SWIFT's 'minimal' SPH (cubic
-spline, 48 neighbours, Monaghan viscosity with Balsara switch, glass ICs), measured on this
-machine and quoted in issue 3.
+the pressure blip at the contact; total momentum.
+
+The L1 ceilings follow one rule, the peer rule: a peer code run on the same initial particles
+at the same resolution (SWIFT's minimal SPH, reference/peers), times an allowance 1 + s, where s
+is the relative difference between SWIFT's two schemes (minimal and SPHENIX) in the same
+quantity on the same particles: the spread of two correct SPH schemes, not a number fitted to
+spf. At resolution 32 both peers' values are computed here from their snapshots by the same L1
+function that judges spf; at 64 they are the values reference/peers/README.md tabulates; at 128
+only SWIFT minimal on its own glass is known (issue 3), with the spread of 64. Elsewhere there
+is no peer, and the L1 rows are measured values only.
 """
 
-import math
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from reference import riemann
+from reference import peers, riemann
 from spf.particles import Box, Particles
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles
 from ..common.engine_options import HydroOptions, hydro_spec
 from .glass import cached_glass, tile
 from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_value,
@@ -43,12 +51,10 @@ BOX = (2.0, 0.5, 0.5)
 WINDOW = (0.6, 1.5)  # issue 3 / SPHENIX: free of the mirrored interface's waves up to t = 0.2
 FEATURE_HALF_WIDTH = 0.05  # issue 3 / SPHENIX: +-0.05 around each wave
 
-# SWIFT 'minimal' SPH, L1 per particle (rho, v_x, P) in the window at t = 0.2 (issue 3).
-SWIFT_L1 = {64: {"density": 0.0132, "velocity": 0.0318, "pressure": 0.0155},
-            128: {"density": 0.0084, "velocity": 0.0229, "pressure": 0.0102}}
-SWIFT_REFERENCE = "SWIFT minimal SPH, SodShock_3D, issue 3"
-# SWIFT's own L1 order between 64 and 128, per field (0.65, 0.47, 0.60).
-SWIFT_ORDER = {f: math.log2(SWIFT_L1[64][f] / SWIFT_L1[128][f]) for f in SWIFT_L1[64]}
+# SWIFT minimal SPH at 128 on SWIFT's own glass (not spf's particles), L1 per particle in the
+# window at t = 0.2 (issue 3); the only peer value at this resolution.
+SWIFT_L1_128 = {"density": 0.0084, "velocity": 0.0229, "pressure": 0.0102}
+SWIFT_128_REFERENCE = "SWIFT minimal SPH at 128 on its own glass (issue 3)"
 
 # Momentum: pair forces are antisymmetric bit for bit and the ICs are at rest, so |sum m v|
 # stays at round-off relative to sum m |v| (1e-16 per operation, ~1e5 accumulations).
@@ -67,8 +73,16 @@ class Params(HydroOptions):
     resolution: int = 64  # left-state particles per unit length along x (SWIFT: 64, 128)
     glass_n_per_side: int = 8  # the glass tile; resolution must be a multiple of 4x this
     glass_seed: int = 0
+    # "glass": particles from the scene's own glass; "peer": the very particles the peer
+    # code (SWIFT, reference/peers) ran from, at resolution 32
+    initial_particles: str = "glass"
     t_end: float = 0.2
     output_times: tuple = ()
+
+    def __post_init__(self):
+        if self.initial_particles not in INITIAL_PARTICLES:
+            raise ValueError(f"initial_particles must be one of {', '.join(INITIAL_PARTICLES)}, "
+                             f"got {self.initial_particles!r}")
 
 
 def _tile_counts(p):
@@ -84,7 +98,13 @@ def _tile_counts(p):
 
 
 def initial_conditions(p):
-    """Equal-mass glass particles: left tile edge G/n, right tile edge 2G/n (density 1/8)."""
+    """Equal-mass glass particles: left tile edge G/n, right tile edge 2G/n (density 1/8); or
+    the peer runs' own initial particles (``initial_particles="peer"``)."""
+    if p.initial_particles == "peer":
+        particles, box = peer_initial_particles(
+            "sod", p.resolution, group=lambda x: x[:, 0] >= INTERFACE,
+            group_names={0: "left", 1: "right"})
+        return particles, box, DIMENSIONLESS
     left_tiles, right_tiles = _tile_counts(p)
     glass, _ = cached_glass(n_per_side=p.glass_n_per_side, seed=p.glass_seed, n_sph=p.n_sph,
                             kernel=p.kernel)
@@ -155,11 +175,10 @@ def metrics(result, p):
     x = particles.position[:, 0]
     fields = _particle_fields(particles)
     exact_fields = dict(zip(FIELDS, exact(x, t)))
-    in_window = (x > WINDOW[0]) & (x < WINDOW[1])
     rows = []
+    errors = window_l1(x, fields, t)
     for field in FIELDS:
-        l1 = l1_per_particle(fields[field], exact_fields[field], in_window)
-        rows.append(_l1_ceiling_check(field, l1, p.resolution))
+        rows += l1_rows(field, errors[field], p.resolution)
     features = riemann.wave_positions(t, INTERFACE, LEFT, RIGHT, GAMMA)
     for name, position in features.items():
         near = np.abs(x - position) < FEATURE_HALF_WIDTH
@@ -194,17 +213,62 @@ def metrics(result, p):
     return rows
 
 
-def _l1_ceiling_check(field, l1, resolution):
-    """L1 ceiling: at 64 and 128 SWIFT's value at the same resolution (spf no worse than its
-    peer); elsewhere SWIFT's 64 value carried to this resolution with SWIFT's own order."""
+def window_l1(x, fields, t):
+    """{field: L1 per particle in the window} of density, velocity (x) and pressure at time t;
+    the one function that measures spf and the peers alike."""
+    exact_fields = dict(zip(FIELDS, exact(x, t)))
+    in_window = (x > WINDOW[0]) & (x < WINDOW[1])
+    return {field: l1_per_particle(fields[field], exact_fields[field], in_window)
+            for field in FIELDS}
+
+
+@functools.lru_cache(maxsize=None)
+def peer_l1(resolution):
+    """{scheme: {field: L1}} of the peers at a resolution ({} when there are none), and where
+    the numbers come from."""
+    if peers.path("sod", resolution) is not None:
+        values = {}
+        for scheme in peers.SCHEMES:
+            snapshot = peers.load(peers.path("sod", resolution, scheme))
+            fields = {"density": snapshot["density"], "velocity": snapshot["velocity"][:, 0],
+                      "pressure": snapshot["pressure"]}
+            values[scheme] = window_l1(snapshot["position"][:, 0], fields, snapshot["time"])
+        return values, f"{peers.SOURCE}, scored here"
+    if resolution == 64:
+        return peers.SOD_L1_64, peers.SOURCE
+    if resolution == 128:
+        return {"minimal": SWIFT_L1_128, "sphenix": None}, SWIFT_128_REFERENCE
+    return {}, ""
+
+
+def peer_ceiling(field, resolution):
+    """(ceiling, SWIFT minimal's L1, spread s, source) by the peer rule, or None without a peer."""
+    values, source = peer_l1(resolution)
+    if not values:
+        return None
+    minimal = values["minimal"][field]
+    other = values.get("sphenix")
+    if other is None:  # 128: no second scheme measured; the spread of 64 (same rule)
+        spread = abs(peers.SOD_L1_64["sphenix"][field] / peers.SOD_L1_64["minimal"][field] - 1)
+    else:
+        spread = abs(other[field] / minimal - 1.0)
+    return minimal * (1.0 + spread), minimal, spread, source
+
+
+def l1_rows(field, l1, resolution):
+    """The L1 row of a field: judged by the peer rule where a peer exists (with the ratio
+    spf/SWIFT beside it), else a measured value."""
     name = f"L1 {field} in {WINDOW[0]} < x < {WINDOW[1]}"
-    if resolution in SWIFT_L1:
-        return checks.upper_bound(name, l1, SWIFT_L1[resolution][field], "code",
-                                  f"no worse than {SWIFT_REFERENCE} at {resolution}")
-    ceiling = SWIFT_L1[64][field] * (64.0 / resolution) ** SWIFT_ORDER[field]
-    return checks.upper_bound(
-        name, l1, ceiling, "code", f"{SWIFT_REFERENCE} at 64 scaled by "
-        f"(64/n)^{SWIFT_ORDER[field]:.2f}, SWIFT's own 64->128 order")
+    peer = peer_ceiling(field, resolution)
+    if peer is None:
+        return [checks.info(name, l1, "code", f"no peer measured at resolution {resolution}")]
+    ceiling, minimal, spread, source = peer
+    return [checks.upper_bound(
+                name, l1, ceiling, "code",
+                f"peer rule: SWIFT minimal {minimal:.4g} x (1 + {spread:.3f}), the spread of "
+                f"SWIFT's two schemes; {source}"),
+            checks.info(f"L1 {field}: spf / SWIFT minimal", l1 / minimal, "",
+                        f"ranking beside the verdict; {source}")]
 
 
 def _half_range(field, position, t):
@@ -236,7 +300,7 @@ def tier_checks(summaries):
             order = convergence_order((low, high), errors)
             rows.append(checks.lower_bound(
                 f"L1 {field} order {low}->{high}", order, MINIMUM_L1_ORDER, "order",
-                f"contact-limited L1 order ~1/2; SWIFT {SWIFT_ORDER[field]:.2f} (64->128)"))
+                f"contact-limited L1 order ~1/2; SWIFT 0.47-0.65 (64->128, issue 3)"))
     return rows
 
 
@@ -258,8 +322,54 @@ def figure(result, p, out_dir):
                           f"{WINDOW[0]} < x < {WINDOW[1]} dotted)", ncols=2)
 
 
+def claims(summaries, rows):
+    """The report's first-page rows: L1 against the peer per resolution, the shock, momentum,
+    and (full tier) the convergence order."""
+    from ..harness.claims import VERIFICATION, figure_of, from_rows, ratio_text, select
+
+    out = []
+    for s in summaries:
+        case = s["case"]
+        l1 = {f: select(rows, check=f"L1 {f} in {WINDOW[0]} < x < {WINDOW[1]}", case=case)
+              for f in FIELDS}
+        ratio = {f: select(rows, check=f"L1 {f}: spf / SWIFT minimal", case=case)
+                 for f in FIELDS}
+        judged = [r for f in FIELDS for r in l1[f] if r["kind"] != "info"]
+        figure, caption = figure_of(summaries, case)
+        resolution = s["parameters"]["resolution"] if "parameters" in s else case
+        if judged:
+            peer = peer_l1(resolution)[0]["minimal"]
+            out.append(from_rows(
+                VERIFICATION, f"Sod, resolution {resolution}: L1 of rho, v_x, P no worse than "
+                "SWIFT's (peer rule)", judged, NAME,
+                reference="SWIFT minimal: " + ", ".join(f"{f} {peer[f]:.3g}" for f in FIELDS)
+                + " (same resolution; allowance: the spread of SWIFT's two schemes)",
+                measured=ratio_text(rows, {f: (l1[f][0] if l1[f] else None,
+                                              ratio[f][0] if ratio[f] else None)
+                                          for f in FIELDS}),
+                figure=figure, caption=caption))
+    shock = select(rows, check="shock position")
+    if shock:
+        out.append(from_rows(VERIFICATION, "Sod: the shock where the exact solution puts it",
+                             shock, NAME, reference="within one h of x_shock (Toro 2009)"))
+    momentum = select(rows, check="net momentum / sum m|v_x|")
+    if momentum:
+        out.append(from_rows(VERIFICATION, "Sod: momentum conserved to round-off", momentum,
+                             NAME))
+    orders = select(rows, contains=" order ", case="tier")
+    if orders:
+        out.append(from_rows(VERIFICATION, "Sod: L1 converges with resolution", orders, NAME,
+                             reference=f"order >= {MINIMUM_L1_ORDER} (contact-limited ~1/2)",
+                             measured=", ".join(f"{r['check']}: {r['measured']:.2f}"
+                                                for r in orders)))
+    return out
+
+
 TIERS = {
-    "quick": {"res32": {"resolution": 32}},
-    "full": {"res32": {"resolution": 32}, "res64": {"resolution": 64},
+    # the quick case runs from the particles SWIFT ran from, so the peer rule compares like
+    # with like
+    "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
+    "full": {"res32": {"resolution": 32, "initial_particles": "peer"},
+             "res64": {"resolution": 64},
              "res128": {"resolution": 128}},  # 128: 589,824 particles, SWIFT's default
 }

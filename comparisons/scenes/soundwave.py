@@ -277,6 +277,33 @@ def figure(result, p, out_dir):
                           f"{p.amplitude:g}, after {result.time:g} period(s)", ncols=2)
 
 
+def claims(summaries, rows):
+    """One first-page row per series (lattice inviscid, lattice viscous, glass viscous): the
+    wave's amplitude and phase after one period at every resolution, and the series' orders."""
+    from ..harness.claims import VERIFICATION, figure_of, from_rows
+
+    out = []
+    for name, runs in _series(summaries).items():
+        cases = {s["case"] for _, s in runs}
+        judged = [r for r in rows if r["kind"] != "info" and
+                  (r["case"] in cases or r["check"].startswith(f"{name}:"))]
+        if not judged:
+            continue
+        phases = [r["measured"] for r in judged if r["check"] == "fitted v_x phase error"]
+        amplitudes = [r["measured"] for r in judged if r["check"] == "fitted v_x amplitude error"]
+        resolutions = ", ".join(str(n) for n, _ in runs)
+        figure, caption = figure_of(summaries, runs[-1][1]["case"])
+        out.append(from_rows(
+            VERIFICATION, f"Sound wave, {name.replace('_', ' ')}: one period at resolution "
+            f"{resolutions}", judged, NAME,
+            reference=f"amplitude: the predicted viscous damping; phase within "
+                      f"{PHASE_TOLERANCE:g} rad (reference.soundwave)",
+            measured=f"amplitude error {amplitudes[-1]:+.2g}, phase error {phases[-1]:+.3f} rad "
+                     f"(at {runs[-1][0]})" if phases and amplitudes else "",
+            figure=figure, caption=caption))
+    return out
+
+
 def _ladder(series, overrides, resolutions):
     return {f"{series}_{n}": {**overrides, "resolution": n} for n in resolutions}
 

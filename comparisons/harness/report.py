@@ -1,0 +1,202 @@
+"""The verification report: report.md, and report.html rendered from it by one markdown renderer
+(markdown-it-py), so that the two say the same.
+
+Reading order (issue 15): a headline generated from the claims; the claims tables (the paper's,
+then the verification scenes'), each row linking to its evidence; the evidence, each claim with
+its figure (captioned from the data) and the rows it rests on; the scenes' discussions with
+their checks and, collapsed, their measured-only rows; then, collapsed, the runs and every row.
+Cells that do not apply are empty, never "nan"; numbers carry the precision their errors justify.
+"""
+
+import base64
+import html
+import io
+import os
+from pathlib import Path
+
+from .claims import PAPER, VERIFICATION
+from .formatting import anchor, cell, number, table, value_with_error
+
+ALTERNATIVE_PREFIX = "alternative reading"
+EMBED_WIDTH, EMBED_QUALITY = 900, 75  # px and JPEG quality of figures embedded in report.html
+SECTION_TITLES = {PAPER: "Tittley, Pearce & Couchman 2001: what the paper claims and what spf "
+                         "measures",
+                  VERIFICATION: "Verification scenes: analytic solutions, REBOUND and a peer code"}
+
+
+def status(row):
+    if row["kind"] == "info":
+        return "INFO"
+    return "PASS" if row["passed"] is True else "FAIL"
+
+
+def _verdict_text(verdict):
+    return f"**{verdict}**" if verdict == "FAIL" else verdict
+
+
+def headline(claims, judged_rows):
+    """One generated paragraph: how many claims of each section hold, which do not."""
+    sentences = []
+    for section, noun in ((PAPER, "of the paper's claims"), (VERIFICATION, "verification claims")):
+        group = [c for c in claims if c.section == section and c.verdict in ("PASS", "FAIL")]
+        if not group:
+            continue
+        failed = [c.title for c in group if c.verdict == "FAIL"]
+        passed = len(group) - len(failed)
+        text = f"{passed} of {len(group)} {noun} hold"
+        if failed:
+            text += " (not: " + "; ".join(failed) + ")"
+        sentences.append(text)
+    n_pass = sum(r["passed"] is True for r in judged_rows)
+    sentences.append(f"{n_pass} of {len(judged_rows)} checks pass")
+    return "; ".join(sentences) + "."
+
+
+def _rows_table(rows, case_column=True):
+    header = (["case"] if case_column else []) + ["check", "spf", "compared with", "units",
+                                                  "result", "reference"]
+    from .claims import row_reference, row_value
+
+    body = [([r["case"]] if case_column else []) +
+            [r["check"], row_value(r), row_reference(r), r["units"] or "",
+             _verdict_text(status(r)), r["reference"]] for r in rows]
+    return table(header, body)
+
+
+def _info_table(rows):
+    body = [[r["case"], r["check"], value_with_error(r["measured"], r["tolerance"]),
+             number(r["expected"]), r["units"] or "", r["reference"]] for r in rows]
+    return table(["case", "quantity", "spf (± error)", "paper or reference", "units", "how"],
+                 body)
+
+
+def _details(summary, body):
+    return f"<details><summary>{html.escape(summary)}</summary>\n\n{body}\n\n</details>"
+
+
+def _figure(path, caption):
+    return f"![{caption}]({path})\n\n*{caption}*" if path else ""
+
+
+def markdown(model):
+    """The report as markdown. ``model`` is a dict built by harness.verify (see there)."""
+    claims, rows = model["claims"], model["rows"]
+    judged = [r for r in rows if r["kind"] != "info"]
+    out = [f"# spf verification report ({model['tier']} tier)", "",
+           headline(claims, judged), ""]
+    out += [f"- {line}" for line in model["provenance"]] + [""]
+    for section in (PAPER, VERIFICATION):
+        group = [c for c in claims if c.section == section]
+        if not group:
+            continue
+        out += [f"## {SECTION_TITLES[section]}", "",
+                table(["claim", "paper or reference" if section == PAPER else "reference",
+                       "spf", "verdict", "evidence"],
+                      [[c.title, c.reference, c.measured, _verdict_text(c.verdict),
+                        f"[evidence](#{c.anchor})"] for c in group]), ""]
+    if claims:
+        out += ["## Evidence", ""]
+        for c in claims:
+            out += [f'<a id="{c.anchor}"></a>', "", f"### {c.title}", ""]
+            if c.note:
+                out += [c.note, ""]
+            if c.figure:
+                out += [_figure(c.figure, c.caption), ""]
+            if c.rows:
+                out += [_rows_table(c.rows), ""]
+    alternative = [r for r in rows if r["check"].startswith(ALTERNATIVE_PREFIX)]
+    if alternative:
+        out += ['<a id="alternative-reading"></a>', "",
+                "## The alternative reading of the drag law (not counted in the verdicts)", "",
+                model.get("alternative_text", ""), "",
+                table(["case", "comparison", "spf", "paper", "combined error", "apart"],
+                      [[r["case"], r["check"].split(": ", 1)[-1],
+                        number(r["measured"]), number(r["expected"]), number(r["tolerance"]),
+                        _apart(r)] for r in alternative]), ""]
+    for scene, text in model["discussions"].items():
+        scene_rows = [r for r in rows if r["scene"] == scene and r not in alternative]
+        out += [f'<a id="{anchor("scene", scene)}"></a>', "", f"## {scene}", ""]
+        if text:
+            out += [text.strip(), ""]
+        for markdown_text in model["tables"].get(scene, []):
+            out += [markdown_text.strip(), ""]
+        scene_judged = [r for r in scene_rows if r["kind"] != "info"]
+        if scene_judged:
+            out += [_rows_table(scene_judged), ""]
+        scene_info = [r for r in scene_rows if r["kind"] == "info"]
+        if scene_info:
+            out += [_details(f"{scene}: {len(scene_info)} measured values (info rows)",
+                             _info_table(scene_info)), ""]
+    for title, text in model["notices"].items():
+        out += [f"## {title}", "", text, ""]
+    out += [_details(f"Runs ({len(model['runs'])})", table(
+        ["scene", "case", "particles", "steps", "wall s", "revision", "code hash"],
+        [[s["scene"], s["case"], number(s.get("n_particles")), number(s.get("steps")),
+          number(s.get("wall_s"), 3), s.get("revision", s.get("git_revision", "")),
+          s.get("code_hash", "")] for s in model["runs"]])), ""]
+    out += [_details(f"Every row ({len(rows)})", _rows_table(rows)), ""]
+    return "\n".join(out) + "\n"
+
+
+def _apart(row):
+    """|measured - expected| in units of the combined error (alternative-reading rows)."""
+    try:
+        return f"{abs(float(row['measured']) - float(row['expected'])) / float(row['tolerance']):.1f} σ"
+    except (TypeError, ValueError, ZeroDivisionError):
+        return ""
+
+
+CSS = ("body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;"
+       "line-height:1.45}table{border-collapse:collapse;font-size:13px;margin:0.5em 0}"
+       "td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}th{background:#f3f3f3}"
+       "td strong{color:#a00}img{max-width:100%;border:1px solid #ddd}"
+       "details{margin:0.6em 0}summary{cursor:pointer;font-weight:600}"
+       "em{color:#444}code{background:#f5f5f5;padding:0 2px}")
+
+
+def renderer():
+    from markdown_it import MarkdownIt
+
+    return MarkdownIt("commonmark", {"html": True}).enable("table")
+
+
+def render_html(markdown_text, folder, title, link_only=()):
+    """report.html from report.md: rendered by markdown-it-py, figures embedded as JPEG (at most
+    EMBED_WIDTH px) so the page is self-contained; figures listed in ``link_only`` (extra
+    realisations) stay links to the PNGs beside the page, which keeps it to a few MB."""
+    md = renderer()
+    default_image = md.renderer.rules.get("image")
+
+    def image(self, tokens, index, options, env):
+        token = tokens[index]
+        source = token.attrGet("src")
+        path = Path(folder) / source
+        if source not in link_only and path.exists():
+            token.attrSet("src", _data_uri(path))
+        return default_image(tokens, index, options, env)
+
+    md.add_render_rule("image", image)
+    body = md.render(markdown_text)
+    return (f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}"
+            f"</title><style>{CSS}</style></head><body>\n{body}\n</body></html>\n")
+
+
+def _data_uri(path):
+    from PIL import Image
+
+    with Image.open(path) as picture:
+        picture = picture.convert("RGB")
+        if picture.width > EMBED_WIDTH:
+            picture = picture.resize((EMBED_WIDTH, round(picture.height * EMBED_WIDTH
+                                                         / picture.width)))
+        buffer = io.BytesIO()
+        picture.save(buffer, format="JPEG", quality=EMBED_QUALITY)
+    return "data:image/jpeg;base64," + base64.b64encode(buffer.getvalue()).decode()
+
+
+def relative_link(path, folder):
+    """A path relative to the report folder, with forward slashes."""
+    return Path(os.path.relpath(Path(path).resolve(), Path(folder).resolve())).as_posix()
+
+
+__all__ = ["markdown", "render_html", "headline", "status", "relative_link", "cell"]

@@ -1,0 +1,67 @@
+"""Peer outputs: what another SPH code gives on spf's own initial conditions (README.md here).
+
+SWIFT 2026.04 snapshots, minimal SPH and SPHENIX, of spf's Sod (resolution 32) and Sedov (32^3)
+initial conditions, and the peer values the README tabulates at resolution 64 (where only the
+numbers, not the snapshots, are kept). ``load`` reads a snapshot in either naming convention
+(SWIFT's plural ``Densities``, ``Pressures``, ... or GADGET's singular ``Density``, ...).
+Like every reference, it imports nothing from spf.
+"""
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+FOLDER = Path(__file__).resolve().parent
+SCHEMES = {"minimal": "swift", "sphenix": "swift-sphenix"}
+SOURCE = ("SWIFT 2026.04 (git v2026.04-57-g8a8f0d79) from spf's own initial conditions, "
+          "reference/peers/README.md")
+SNAPSHOTS = {("sod", 32): "sod_res32_t0.2.hdf5", ("sedov", 32): "sedov_res32_t0.05.hdf5"}
+# The initial particles SWIFT ran from: spf's own snapshot_0000 of `spf run sod --set
+# resolution=32` and `spf run sedov --set resolution=32` (README.md), kept here so that spf is
+# judged on the very same particles whatever its glass code becomes.
+INITIAL = {("sod", 32): "initial/sod_res32_t0.hdf5", ("sedov", 32): "initial/sedov_res32_t0.hdf5"}
+# Measured by the same L1 (per particle, 0.6 < x < 1.5, exact Riemann solution) on the same
+# particles, at resolution 64 (README.md table; the snapshots are not kept).
+SOD_L1_64 = {"minimal": {"density": 0.0133, "velocity": 0.0368, "pressure": 0.0162},
+             "sphenix": {"density": 0.0142, "velocity": 0.0409, "pressure": 0.0162}}
+
+FIELD_NAMES = {  # ours: (SWIFT's, GADGET's)
+    "position": ("Coordinates", "Coordinates"), "velocity": ("Velocities", "Velocities"),
+    "mass": ("Masses", "Masses"), "density": ("Densities", "Density"),
+    "pressure": ("Pressures", "Pressure"), "internal_energy": ("InternalEnergies",
+                                                               "InternalEnergy"),
+    "smoothing_length": ("SmoothingLengths", "SmoothingLength"), "ids": ("ParticleIDs",
+                                                                       "ParticleIDs"),
+}
+
+
+def path(problem, resolution, scheme="minimal"):
+    """The peer snapshot of a problem at a resolution, or None when there is none."""
+    name = SNAPSHOTS.get((problem, resolution))
+    return None if name is None else FOLDER / SCHEMES[scheme] / name
+
+
+def initial_path(problem, resolution):
+    """The initial particles of the peer runs of a problem, or None when there are none."""
+    name = INITIAL.get((problem, resolution))
+    return None if name is None else FOLDER / name
+
+
+def load(filename):
+    """Gas fields of a snapshot as float64 arrays, its time, box and code description."""
+    with h5py.File(filename, "r") as f:
+        gas = f["PartType0"]
+        fields = {}
+        for ours, names in FIELD_NAMES.items():
+            for name in names:
+                if name in gas:
+                    fields[ours] = np.asarray(gas[name][...], dtype=np.float64)
+                    break
+        header = f["Header"].attrs
+        fields["time"] = float(np.atleast_1d(header["Time"])[0])
+        fields["box"] = np.broadcast_to(np.asarray(header["BoxSize"], dtype=float), (3,)).copy()
+        code = dict(f["Code"].attrs) if "Code" in f else {}
+        fields["code"] = {k: (v.decode() if isinstance(v, bytes) else str(v))
+                          for k, v in code.items()}
+    return fields
