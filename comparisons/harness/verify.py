@@ -312,7 +312,9 @@ def write(model, out):
     write_atomic(out / "summary.json", dumps(
         {"tier": model["tier"], "provenance": model["provenance"],
          "checks": len(judged), "passed": sum(r["passed"] is True for r in judged),
-         "claims": [{"section": c.section, "title": c.title, "verdict": c.verdict}
+         "headline": report.headline(model["claims"], judged),
+         "claims": [{"section": c.section, "scene": c.scene, "title": c.title,
+                     "reference": c.reference, "measured": c.measured, "verdict": c.verdict}
                     for c in model["claims"]],
          "runs": model["figures"]}))
     text = report.markdown(model)
