@@ -71,9 +71,10 @@ class Particles:
     group_names: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        n = np.asarray(self.position).shape[0] if np.ndim(self.position) >= 1 else 0
+        position = _numeric("position", self.position)
+        n = position.shape[0] if position.ndim >= 1 else 0
         for name in _VECTOR_FIELDS:
-            value = np.ascontiguousarray(getattr(self, name), dtype=np.float64)
+            value = np.ascontiguousarray(_numeric(name, getattr(self, name)), dtype=np.float64)
             if value.ndim != 2 or value.shape[1] != 3:
                 raise ValueError(f"Particles.{name} must have shape (N, 3), got {value.shape}")
             if value.shape[0] != n:
@@ -84,8 +85,7 @@ class Particles:
         defaults = {"smoothing_length": 0.0, "density": 0.0, "pressure": 0.0}
         for name in _SCALAR_FIELDS:
             value = getattr(self, name)
-            if value is None:
-                value = np.full(n, defaults[name])
+            value = np.full(n, defaults[name]) if value is None else _numeric(name, value)
             value = np.ascontiguousarray(np.broadcast_to(value, (n,)) if np.ndim(value) == 0
                                          else value, dtype=np.float64)
             if value.shape != (n,):
@@ -97,6 +97,11 @@ class Particles:
         self.group = _int_field("group", self.group, n, np.int32, np.zeros(n, dtype=np.int32))
         self.particle_type = _int_field("particle_type", self.particle_type, n, np.int32,
                                         np.zeros(n, dtype=np.int32))
+        if not (isinstance(self.group_names, dict) and
+                all(isinstance(k, (int, np.integer)) and isinstance(v, str)
+                    for k, v in self.group_names.items())):
+            raise ValueError("Particles.group_names must map integer tags to names, got "
+                             f"{self.group_names!r}")
         self.validate()
 
     def __len__(self):
@@ -155,14 +160,34 @@ class Particles:
 _ALL_FIELDS = _VECTOR_FIELDS + _SCALAR_FIELDS + ("ids", "group", "particle_type", "group_names")
 
 
+def _numeric(name, value):
+    """value as a real numeric array; strings, booleans, complex numbers and objects that are
+    not arrays of numbers are refused rather than converted (numpy would parse '1.5' and drop
+    an imaginary part without a word)."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"Particles.{name} is not an array of numbers: {error}") from None
+    if array.dtype.kind not in "fiu":
+        raise ValueError(f"Particles.{name} must hold real numbers, got dtype {array.dtype}")
+    return array
+
+
 def _int_field(name, value, n, dtype, default):
     if value is None:
         return default
-    value = np.asarray(value)
+    try:
+        value = np.asarray(value)
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"Particles.{name} is not an array of integers: {error}") from None
     if value.shape != (n,):
         raise ValueError(f"Particles.{name} has shape {value.shape}, expected ({n},)")
     if not np.issubdtype(value.dtype, np.integer):
         raise ValueError(f"Particles.{name} must be integers, got dtype {value.dtype}")
+    limits = np.iinfo(dtype)
+    if value.size and (value.min() < limits.min or value.max() > limits.max):
+        raise ValueError(f"Particles.{name} must fit in {np.dtype(dtype).name}, got values in "
+                         f"[{value.min()}, {value.max()}]")
     return np.ascontiguousarray(value, dtype=dtype)
 
 

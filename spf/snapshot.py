@@ -1,4 +1,5 @@
-"""HDF5 snapshots in GADGET/SWIFT naming, written atomically, readable back into Particles.
+"""HDF5 snapshots in GADGET/SWIFT naming, written atomically (mode 0644), readable back into
+Particles through the checked reader of ``spf.snapshot_reader``.
 
 Layout (GADGET-2 format 3 / SWIFT conventions, so pynbody, yt and swiftsimio-style readers work):
 - ``Header`` attrs: BoxSize (scalar for a cubic box as GADGET writes it, else 3 floats as SWIFT
@@ -24,18 +25,13 @@ import h5py
 import numpy as np
 
 from . import __version__
-from .particles import PARTICLE_TYPE_COLLISIONLESS, PARTICLE_TYPE_GAS, Box, Particles
-from .units import DIMENSIONLESS, UnitSystem
+from .particles import PARTICLE_TYPE_COLLISIONLESS, PARTICLE_TYPE_GAS
+from .snapshot_reader import fields_of, read_initial_conditions, read_snapshot  # noqa: F401
+from .units import DIMENSIONLESS
 
-GAS_FIELDS = {
-    "Coordinates": "position", "Velocities": "velocity", "Masses": "mass",
-    "InternalEnergy": "internal_energy", "SmoothingLength": "smoothing_length",
-    "Density": "density", "Pressure": "pressure", "ParticleIDs": "ids", "GroupIDs": "group",
-}
-COLLISIONLESS_FIELDS = {
-    "Coordinates": "position", "Velocities": "velocity", "Masses": "mass",
-    "ParticleIDs": "ids", "GroupIDs": "group",
-}
+# Dataset name -> Particles attribute, per particle type, from the one table (snapshot_reader).
+GAS_FIELDS = {f.dataset: f.attribute for f in fields_of(PARTICLE_TYPE_GAS)}
+COLLISIONLESS_FIELDS = {f.dataset: f.attribute for f in fields_of(PARTICLE_TYPE_COLLISIONLESS)}
 
 
 def git_revision():
@@ -69,7 +65,7 @@ def write_snapshot(path, particles, box, time, *, units=DIMENSIONLESS, parameter
     """Write a snapshot atomically: to a temporary file in the same folder, then rename."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    particles.validate()
+    particles.validate(box)  # what the reader would refuse is not written
     gas = particles.particle_type == PARTICLE_TYPE_GAS
     collisionless = particles.particle_type == PARTICLE_TYPE_COLLISIONLESS
     counts = np.zeros(6, dtype=np.uint32)
@@ -124,58 +120,10 @@ def write_snapshot(path, particles, box, time, *, units=DIMENSIONLESS, parameter
             info.attrs["git_revision"] = git_revision()
             for key, value in (code or {}).items():
                 info.attrs[key] = _attribute(value)
+        os.chmod(temporary, 0o644)  # world-readable like every other output (mkstemp: 0600)
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):
             os.unlink(temporary)
         raise
     return path
-
-
-def read_snapshot(path):
-    """Read a snapshot; returns (particles, box, time, info) with info holding units,
-    parameters and code attributes."""
-    path = Path(path)
-    if not path.exists():
-        raise FileNotFoundError(f"snapshot {path} does not exist")
-    with h5py.File(path, "r") as f:
-        header = f["Header"].attrs
-        box_size = np.atleast_1d(header["BoxSize"]).astype(np.float64)
-        periodic = bool(header.get("Periodic", 1))
-        if box_size.size == 1 and box_size[0] == 0.0:
-            box = Box(None, periodic=False)
-        else:
-            box = Box(tuple(np.broadcast_to(box_size, (3,))), periodic=periodic)
-        arrays = {}
-        types = []
-        for ptype, name, fields in ((PARTICLE_TYPE_GAS, "PartType0", GAS_FIELDS),
-                                    (PARTICLE_TYPE_COLLISIONLESS, "PartType1",
-                                     COLLISIONLESS_FIELDS)):
-            if name not in f:
-                continue
-            group = f[name]
-            n = group["Coordinates"].shape[0]
-            for dataset, attribute in GAS_FIELDS.items():
-                if dataset in group:
-                    value = group[dataset][...]
-                elif attribute in ("ids", "group"):
-                    raise KeyError(f"{path}: {name} lacks {dataset}")
-                else:
-                    value = np.zeros(n)
-                arrays.setdefault(attribute, []).append(value)
-            types.append(np.full(n, ptype, dtype=np.int32))
-        names = json.loads(header.get("GroupNames", "{}"))
-        particles = Particles(**{k: np.concatenate(v) for k, v in arrays.items()},
-                              particle_type=np.concatenate(types),
-                              group_names={int(k): v for k, v in names.items()})
-        units_attrs = f["Units"].attrs if "Units" in f else {}
-        units = UnitSystem(float(units_attrs.get("UnitLength_in_cm", 1.0)),
-                           float(units_attrs.get("UnitMass_in_g", 1.0)),
-                           float(units_attrs.get("UnitVelocity_in_cm_per_s", 1.0)), "from file")
-        info = {
-            "units": units,
-            "parameters": dict(f["Parameters"].attrs) if "Parameters" in f else {},
-            "code": dict(f["Code"].attrs) if "Code" in f else {},
-        }
-        time = float(header["Time"])
-    return particles, box, time, info

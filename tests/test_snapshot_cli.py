@@ -38,6 +38,7 @@ def sample_particles(n=300, seed=5):
 def test_snapshot_round_trip_is_bit_identical(tmp_path):
     particles = sample_particles()
     box = Box((2.0, 0.5, 0.5))
+    particles.position *= box.lengths  # inside the box, which the reader checks
     path = write_snapshot(tmp_path / "s.hdf5", particles, box, 0.25,
                           units=MPC_1E10MSUN_KMS, parameters={"alpha": 1.0, "tag": "x"},
                           code={"symmetrisation": "arithmetic"})
