@@ -6,18 +6,27 @@ so the options, their defaults and their validation live in one place.
 
 from dataclasses import dataclass
 
+from spf.density import SMOOTHING_MODES
+from spf.kernels import KERNELS
 from spf.physics import Hydro
+from spf.symmetrisation import SYMMETRISATIONS
+
+from .parameters import parameter
 
 
 @dataclass(frozen=True)
 class HydroOptions:
-    symmetrisation: str = "arithmetic"  # kernel | arithmetic | harmonic | geometric
-    kernel: str = "cubic_spline"
-    n_sph: int = 52
-    alpha: float = 1.0
-    beta: float = 2.0
-    balsara: bool = False
-    smoothing: str = "hydra"  # hydra | exact
+    symmetrisation: str = parameter("arithmetic", "force symmetrisation of the SPH pair terms",
+                                    choices=SYMMETRISATIONS)
+    kernel: str = parameter("cubic_spline", "SPH kernel", choices=KERNELS)
+    n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
+    beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
+    balsara: bool = parameter(False, "Balsara (1995) switch on the viscosity")
+    smoothing: str = parameter("hydra", "smoothing-length update: hydra (Thacker et al. 2000 "
+                               "per-step update) or exact (neighbour-count solve)",
+                               choices=SMOOTHING_MODES)
 
 
 def hydro_spec(p, **extra):

@@ -8,6 +8,15 @@ from spf.particles import Box, Particles
 INITIAL_PARTICLES = ("glass", "peer")  # a scene's own glass, or the peer runs' particles
 
 
+def peer_problems(problem, resolution):
+    """Why initial_particles='peer' cannot be had at this resolution ([] if it can)."""
+    if peers.initial_path(problem, resolution) is not None:
+        return []
+    known = sorted(r for p, r in peers.INITIAL if p == problem)
+    return [f"initial_particles='peer' needs the peer runs' particles, which exist for {problem} "
+            f"at resolution {', '.join(map(str, known)) or 'none'}, not {resolution}"]
+
+
 def peer_initial_particles(problem, resolution, group=None, group_names=None):
     """(particles, box) of the stored initial state of the peer runs of ``problem`` at
     ``resolution``; ValueError naming what exists when there is none. ``group`` maps the

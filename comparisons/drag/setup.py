@@ -18,56 +18,93 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spf.density import SMOOTHING_MODES
+from spf.gravity import GRAVITY_METHODS
+from spf.gravity.softening import SOFTENING_KERNELS
+from spf.kernels import KERNELS
 from spf.particles import Box, Particles
 from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro, Samples
+from spf.symmetrisation import SYMMETRISATIONS
 from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, internal_energy_from_temperature)
 
+from ..common.cost import Cost, courant_steps, periodic_fit_problem, smoothing_length
+from ..common.parameters import parameter
 from ..scenes.clump_relax import GYR, KPC, UNITS, relaxed_clump
 from ..scenes.clump_relax import repulsion as clump_repulsion
-from ..scenes.glass import cached_glass
+from ..scenes.glass import Params as GlassParams
+from ..scenes.glass import cached_glass, glass_problems
 
 MEDIUM, CLUMP = 0, 1
+PERIODIC_METHODS = tuple(name for name, method in GRAVITY_METHODS.items() if method.periodic)
+# The relaxed clump's half-mass radius (clump_relax, seed 0): its smoothing lengths sit at
+# h_min, or near this when h_min is 0.
+RELAXED_CLUMP_RADIUS_KPC = 5.0
 
 
 @dataclass(frozen=True)
 class DragParams:
-    temperature_k: float = 1e7
-    velocity_kms: float = 484.0  # Mach 1 in 1e7 K gas
-    hot_density_gcc: float = 2e-28
-    n_hot: int = 13000
-    number_density_factor: int = 1  # set 2
-    mass_density_factor: int = 1  # set 3
-    box_mpc: float = 2.0
-    n_clump: int = 100
-    clump_mass_msun: float = 2e11
-    clump_temperature_k: float = 1e4
-    mu: float = 0.59
-    gamma: float = 5.0 / 3.0
-    softening_kpc: float = 72.0
-    softening_kernel: str = "spline"
-    gravity_method: str = "p3m"
-    h_min_kpc: float = 36.0
-    n_sph: int = 52
-    symmetrisation: str = "arithmetic"
-    kernel: str = "cubic_spline_tc92"  # as the clump (see clump_relax)
-    alpha: float = 1.0
-    beta: float = 2.0
-    smoothing: str = "hydra"
-    glass_seed: int = 0
-    clump_seed: int = 0
-    start_fraction: float = 0.1  # clump centre at x = start_fraction * L
-    clear_radius_kpc: float = 36.0
-    clump_repulsion_kpc: float = 0.0  # set 6: > 0 spreads the clump (clump_relax.repulsion)
-    travel_mpc: float = 1.2  # run until the clump has moved this far (at the initial speed)
-    output_times: tuple = ()
+    temperature_k: float = parameter(1e7, "temperature of the hot medium", units="K", above=0.0)
+    # Mach 1 in 1e7 K gas
+    velocity_kms: float = parameter(484.0, "clump velocity (initial, for a decelerating clump)",
+                                    units="km/s", above=0.0)
+    hot_density_gcc: float = parameter(2e-28, "density of the hot medium", units="g/cm^3",
+                                       above=0.0)
+    n_hot: int = parameter(13000, "hot particles (before the factors of sets 2 and 3)",
+                           units="particles", minimum=1)
+    # set 2
+    number_density_factor: int = parameter(1, "hot and clump particle numbers x this at fixed "
+                                           "mass densities (set 2)", minimum=1)
+    # set 3
+    mass_density_factor: int = parameter(1, "hot particle number and density x this at fixed "
+                                         "particle mass (set 3)", minimum=1)
+    box_mpc: float = parameter(2.0, "side of the periodic box", units="Mpc", above=0.0)
+    n_clump: int = parameter(100, "clump particles", units="particles", minimum=2)
+    clump_mass_msun: float = parameter(2e11, "clump mass", units="Msun", above=0.0)
+    clump_temperature_k: float = parameter(1e4, "clump temperature", units="K", above=0.0)
+    mu: float = parameter(0.59, "mean molecular weight", units="m_u", above=0.0)
+    gamma: float = parameter(5.0 / 3.0, "adiabatic index", above=1.0)
+    softening_kpc: float = parameter(72.0, "gravitational softening length (Plummer-equivalent)",
+                                     units="kpc", above=0.0)
+    softening_kernel: str = parameter("spline", "softening law", choices=SOFTENING_KERNELS)
+    gravity_method: str = parameter("p3m", "periodic gravity solver", choices=PERIODIC_METHODS)
+    h_min_kpc: float = parameter(36.0, "smallest smoothing length", units="kpc", minimum=0.0)
+    n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    symmetrisation: str = parameter("arithmetic", "force symmetrisation of the SPH pair terms",
+                                    choices=SYMMETRISATIONS)
+    # as the clump (see clump_relax)
+    kernel: str = parameter("cubic_spline_tc92", "SPH kernel", choices=KERNELS)
+    alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
+    beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
+    smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
+    clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
+    # clump centre at x = start_fraction * L
+    start_fraction: float = parameter(0.1, "clump start, as a fraction of the box along x",
+                                      above=0.0, below=1.0)
+    clear_radius_kpc: float = parameter(36.0, "hot particles within this of the clump centre "
+                                        "are removed", units="kpc", minimum=0.0)
+    # set 6: > 0 spreads the clump (clump_relax.repulsion)
+    clump_repulsion_kpc: float = parameter(0.0, "range of set 6's repulsion in the clump (0: "
+                                           "none)", units="kpc", minimum=0.0)
+    # run until the clump has moved this far (at the initial speed)
+    travel_mpc: float = parameter(1.2, "distance the clump travels (at its initial speed)",
+                                  units="Mpc", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="Mpc/(km/s)", minimum=0.0)
     # Remoras (sec. 5.2.1; the paper gives no criterion): hot particles within remora_radius_hij
     # h_ij of the clump centre moving within remora_speed_fraction of the clump's speed relative
     # to it, at each of remora_samples samples spread over the last remora_dwell_fraction of
     # the run.
-    remora_radius_hij: float = 3.0  # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
-    remora_speed_fraction: float = 0.25  # co-moving: within a quarter of the clump's speed
-    remora_dwell_fraction: float = 0.2  # captured throughout the last 20 % of the run
-    remora_samples: int = 5
+    # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
+    remora_radius_hij: float = parameter(3.0, "remora: within this of the clump centre",
+                                         units="h_ij", above=0.0)
+    # co-moving: within a quarter of the clump's speed
+    remora_speed_fraction: float = parameter(0.25, "remora: moving within this fraction of the "
+                                             "clump's speed relative to it", above=0.0)
+    # captured throughout the last 20 % of the run
+    remora_dwell_fraction: float = parameter(0.2, "remora: captured throughout this last "
+                                             "fraction of the run", above=0.0, maximum=1.0)
+    remora_samples: int = parameter(5, "remora: samples over the dwell", minimum=1)
 
     @property
     def t_end(self):
@@ -187,6 +224,31 @@ def constraint(p):
 
 def force_to_dyne(force_code):
     return force_code * UNITS.force_dyne
+
+
+def parameter_problems(p):
+    """The hot glass must be makeable, and N_SPH neighbours must fit in the periodic box."""
+    n_hot = hot_particle_count(p)
+    lines = glass_problems(n_hot, GlassParams.n_sph)  # the glass is made at its own N_SPH
+    fit = periodic_fit_problem((p.box_mpc,) * 3, n_hot / p.box_mpc ** 3, p.n_sph)
+    return lines + ([f"the hot medium of {n_hot} particles: {fit}"] if fit else [])
+
+
+def cost(p):
+    """Particles: hot and clump. Steps: Courant at the clump, whose particles keep h = h_min,
+    with v_sig = c_hot + c_clump + 3 V (the approach term), over t_end = travel / V (measured
+    555 steps at the default, estimated 447; the paper's full tier took 400-1,600)."""
+    c_hot = sound_speed_kms(p.temperature_k, p.mu, p.gamma)
+    c_clump = sound_speed_kms(p.clump_temperature_k, p.mu, p.gamma)
+    h_clump = max(p.h_min_kpc, RELAXED_CLUMP_RADIUS_KPC) * KPC
+    h_hot = smoothing_length(hot_particle_count(p) / p.box_mpc ** 3, p.n_sph)
+    steps = max(courant_steps(p.t_end, h_clump, c_hot + c_clump + 3.0 * p.velocity_kms),
+                courant_steps(p.t_end, h_hot, 2.0 * c_hot + 3.0 * p.velocity_kms))
+    return Cost(hot_particle_count(p) + p.n_clump * p.number_density_factor, steps)
+
+
+def box(p):
+    return Box((p.box_mpc,) * 3)
 
 
 __all__ = ["DragParams", "initial_conditions", "hydro", "gravity", "measurements",

@@ -22,12 +22,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spf.gravity.softening import SOFTENING_KERNELS
+from spf.kernels import KERNELS
 from spf.particles import Box, Particles
 from spf.physics import Damping, Gravity, GroupMotion, GroupRepulsion, Hydro
+from spf.symmetrisation import SYMMETRISATIONS
 from spf.units import (MPC_1E10MSUN_KMS, SOLAR_MASS_G, YEAR_S,
                        internal_energy_from_temperature)
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 
 NAME = "clump_relax"
 DESCRIPTION = "the paper's 100-particle 2e11 Msun 1e4 K gas clump relaxed in isolation (cached)"
@@ -41,27 +46,59 @@ RELAXED_KINETIC_FRACTION = 0.01  # at rest: kinetic energy below 1 % of |potenti
 
 @dataclass(frozen=True)
 class Params:
-    n_particles: int = 100
-    mass_msun: float = 2e11
-    temperature_k: float = 1e4
-    mu: float = 0.59
-    radius_kpc: float = 72.0  # initial placement radius = the softening length (paper sec. 4)
-    softening_kpc: float = 72.0
-    softening_kernel: str = "spline"  # compact, Newtonian beyond 2.8 eps (hydra's is compact too)
-    h_min_kpc: float = 36.0
-    n_sph: int = 52
-    symmetrisation: str = "arithmetic"
-    kernel: str = "cubic_spline_tc92"  # see module docstring: M4 has no equilibrium clump
-    seed: int = 0
-    damping_time_gyr: float = 0.0  # 0 = no damping (the paper mentions none)
-    relax_time_gyr: float = 20.0  # the collapse settles in ~10 Gyr (measured, seed 0)
-    repulsion_kpc: float = 0.0  # > 0: set 6's short-range repulsion of this range (spf.repulsion)
-    dt_max_gyr: float = 0.02  # resolve the ~1 Gyr/rad dynamics of the softened core (50 steps/Gyr)
-    output_times: tuple = ()
+    n_particles: int = parameter(100, "clump particles", units="particles", minimum=2)
+    mass_msun: float = parameter(2e11, "clump mass", units="Msun", above=0.0)
+    temperature_k: float = parameter(1e4, "clump temperature (held fixed while it relaxes)",
+                                     units="K", above=0.0)
+    mu: float = parameter(0.59, "mean molecular weight", units="m_u", above=0.0)
+    # initial placement radius = the softening length (paper sec. 4)
+    radius_kpc: float = parameter(72.0, "radius of the sphere the particles start in",
+                                  units="kpc", above=0.0)
+    softening_kpc: float = parameter(72.0, "gravitational softening length (Plummer-equivalent)",
+                                     units="kpc", above=0.0)
+    # compact, Newtonian beyond 2.8 eps (hydra's is compact too)
+    softening_kernel: str = parameter("spline", "softening law", choices=SOFTENING_KERNELS)
+    h_min_kpc: float = parameter(36.0, "smallest smoothing length", units="kpc", minimum=0.0)
+    n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    symmetrisation: str = parameter("arithmetic", "force symmetrisation of the SPH pair terms",
+                                    choices=SYMMETRISATIONS)
+    # see module docstring: M4 has no equilibrium clump
+    kernel: str = parameter("cubic_spline_tc92", "SPH kernel", choices=KERNELS)
+    seed: int = parameter(0, "random seed of the initial positions", minimum=0)
+    # 0 = no damping (the paper mentions none)
+    damping_time_gyr: float = parameter(0.0, "velocity damping time (0: none)", units="Gyr",
+                                        minimum=0.0)
+    # the collapse settles in ~10 Gyr (measured, seed 0)
+    relax_time_gyr: float = parameter(20.0, "relaxation time", units="Gyr", above=0.0)
+    # > 0: set 6's short-range repulsion of this range (spf.repulsion)
+    repulsion_kpc: float = parameter(0.0, "range of set 6's short-range repulsion (0: none)",
+                                     units="kpc", minimum=0.0)
+    # resolve the ~1 Gyr/rad dynamics of the softened core (50 steps/Gyr)
+    dt_max_gyr: float = parameter(0.02, "largest time step", units="Gyr", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     @property
     def t_end(self):
         return self.relax_time_gyr * GYR
+
+
+def parameter_problems(p):
+    if p.n_sph > p.n_particles:
+        return [f"n_sph = {p.n_sph} exceeds n_particles = {p.n_particles}: an isolated "
+                f"clump cannot give a particle more neighbours than it has particles; valid: "
+                f"n_sph <= {p.n_particles}"]
+    return []
+
+
+def cost(p):
+    """Particles: n_particles. Steps: t_end / dt_max (the cold clump's Courant and acceleration
+    limits are longer; measured 1000 steps at the default, estimated 1000)."""
+    return Cost(p.n_particles, p.t_end / (p.dt_max_gyr * GYR))
+
+
+def box(p):
+    return Box(None, periodic=False)
 
 
 def clump_particles(p, group=0, ids_start=0):
@@ -80,7 +117,7 @@ def clump_particles(p, group=0, ids_start=0):
 
 
 def initial_conditions(p):
-    return clump_particles(p), Box(None, periodic=False), UNITS
+    return clump_particles(p), box(p), UNITS
 
 
 def gravity(p):
@@ -144,7 +181,7 @@ def metrics(result, p):
     ]
 
 
-def relaxed_clump(progress=False, **overrides):
+def relaxed_clump(progress=None, **overrides):
     """The relaxed clump (centre of mass at the origin, at rest), cached: (particles, hit)."""
     from ..common.cache import cached_end_state
 

@@ -9,10 +9,11 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from spf.particles import Box
 from spf.physics import GroupMotion
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 from . import clump_relax as relax
 
 NAME = "clump_stability"
@@ -23,7 +24,8 @@ RADIUS_CHANGE_TOLERANCE = 0.10  # issue 4: the radius stays within 10 % over 1 G
 
 @dataclass(frozen=True)
 class Params(relax.Params):
-    evolve_time_gyr: float = 1.0
+    evolve_time_gyr: float = parameter(1.0, "time the relaxed clump is left alone", units="Gyr",
+                                       above=0.0)
 
     @property
     def t_end(self):
@@ -42,9 +44,19 @@ def relax_overrides(p):
     return {f.name: getattr(p, f.name) for f in fields(relax.Params) if f.name != "output_times"}
 
 
+parameter_problems = relax.parameter_problems
+box = relax.box
+
+
+def cost(p):
+    """The evolution after the (cached) relaxation: t_end / dt_max steps (measured 50 at the
+    default, estimated 50)."""
+    return Cost(p.n_particles, p.t_end / (p.dt_max_gyr * relax.GYR))
+
+
 def initial_conditions(p):
     particles, _ = relax.relaxed_clump(**relax_overrides(p))
-    return particles, Box(None, periodic=False), relax.UNITS
+    return particles, box(p), relax.UNITS
 
 
 def physics(p):

@@ -18,6 +18,7 @@ from reference import drag as drag_law
 from reference import tittley2001 as paper
 
 from ..common import checks
+from ..common.parameters import parameter
 from ..drag import analysis
 from ..drag import setup
 
@@ -34,11 +35,13 @@ SHELL_SEARCH_HIJ = (1.0, 4.0)  # the shell peak is looked for between h_ij and 4
 
 @dataclass(frozen=True)
 class Params(setup.DragParams):
-    transient_fraction: float = 0.1  # the fit skips the first 10 % (the flow forming)
+    transient_fraction: float = parameter(0.1, "the fit skips this first fraction of the run "
+                                          "(the flow forming)", minimum=0.0, below=1.0)
 
 
 initial_conditions = setup.initial_conditions
 case_is_judged = setup.case_is_judged
+parameter_problems, cost, box = setup.parameter_problems, setup.cost, setup.box
 
 
 def physics(p):

@@ -18,6 +18,7 @@ from reference import tittley2001 as paper
 from spf.physics import Track
 
 from ..common import checks
+from ..common.parameters import parameter
 from ..drag import analysis
 from ..drag import setup
 
@@ -27,13 +28,19 @@ DESCRIPTION = "cold clump held at constant velocity in the hot periodic medium (
 
 @dataclass(frozen=True)
 class Params(setup.DragParams):
-    transient_fraction: float = 0.3  # skip the first 30 % of the run: the flow is still forming
-    track_grazers: int = 0  # > 0: track this many hot particles near the path (figs 7-9)
-    compare_with_paper: bool = True  # False: the eq. 4 rows are info (runs too short to judge)
+    transient_fraction: float = parameter(0.3, "the drag average skips this first fraction of the "
+                                          "run (the flow still forming)", minimum=0.0,
+                                          below=1.0)
+    # > 0: track this many hot particles near the path (figs 7-9)
+    track_grazers: int = parameter(0, "hot particles near the path to track (figs 7-9)",
+                                   units="particles", minimum=0)
+    # False: the eq. 4 rows are info (runs too short to judge)
+    compare_with_paper: bool = parameter(True, "judge the eq. 4 rows against the paper")
 
 
 initial_conditions = setup.initial_conditions
 case_is_judged = setup.case_is_judged
+parameter_problems, cost, box = setup.parameter_problems, setup.cost, setup.box
 
 
 def physics(p):

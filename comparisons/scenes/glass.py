@@ -12,11 +12,16 @@ from pathlib import Path
 
 import numpy as np
 
+from spf.density import SMOOTHING_MODES
+from spf.kernels import KERNELS
 from spf.particles import Box, Particles
 from spf.physics import Damping, Hydro
+from spf.symmetrisation import SYMMETRISATIONS
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost, courant_steps, periodic_fit_problem, smoothing_length
+from ..common.parameters import parameter
 
 NAME = "glass"
 DESCRIPTION = "random particles in a periodic unit box relaxed with damping into a glass"
@@ -24,38 +29,77 @@ DESCRIPTION = "random particles in a periodic unit box relaxed with damping into
 CACHE_VERSION = 1  # bump when the relaxation changes, so stale cached glasses are not reused
 DENSITY_SCATTER_TOLERANCE = 0.01  # issue 2: a 16^3 glass must have rms density scatter < 1 %
 MEAN_DENSITY_TOLERANCE = 0.02  # SPH density of a glass is biased by a few 0.1 %; 2 % is gross error
+MINIMUM_PARTICLES = 64  # fewer cannot relax into anything that deserves the name
 
 
 @dataclass(frozen=True)
 class Params:
-    n_per_side: int = 16  # particles = n_per_side^3 in a unit box ...
-    n_particles: int = 0  # ... unless this is > 0 (e.g. the paper's 13,000)
-    seed: int = 0
-    sound_speed: float = 1.0  # isothermal; code units with box length 1 and mean density 1
-    n_sph: int = 52
-    symmetrisation: str = "arithmetic"
-    kernel: str = "cubic_spline"
-    smoothing: str = "hydra"  # measured: same 0.59 % scatter as "exact" at half the cost
-    damping_time: float = 0.1  # in box sound-crossing times; ~1.5 particle spacings / c at 16^3
-    t_end: float = 3.0  # in box sound-crossing times
-    output_times: tuple = ()
+    n_per_side: int = parameter(16, "particles per side of the unit box (n_per_side^3 in all), "
+                                "unless n_particles > 0", units="particles", minimum=1)
+    n_particles: int = parameter(0, "particle count (e.g. the paper's 13,000); 0: n_per_side^3",
+                                 units="particles", minimum=0)
+    seed: int = parameter(0, "random seed of the initial positions", minimum=0)
+    sound_speed: float = parameter(1.0, "isothermal sound speed (box length 1, mean density 1)",
+                                   units="code velocity", above=0.0)
+    n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    symmetrisation: str = parameter("arithmetic", "force symmetrisation of the SPH pair terms",
+                                    choices=SYMMETRISATIONS)
+    kernel: str = parameter("cubic_spline", "SPH kernel", choices=KERNELS)
+    # measured: same 0.59 % scatter as "exact" at half the cost
+    smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    # ~1.5 particle spacings / c at 16^3
+    damping_time: float = parameter(0.1, "velocity damping time", units="code time", above=0.0)
+    t_end: float = parameter(3.0, "relaxation time (box sound-crossing times at sound_speed 1)",
+                             units="code time", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
 
 def particle_count(p):
     return p.n_particles if p.n_particles > 0 else p.n_per_side ** 3
 
 
+def glass_problems(n_particles, n_sph, random=True):
+    """Why a unit-box glass of this many particles cannot be made (empty list if it can)."""
+    if n_particles < MINIMUM_PARTICLES:
+        return [f"a glass needs at least {MINIMUM_PARTICLES} particles, got {n_particles}"]
+    fit = periodic_fit_problem((1.0, 1.0, 1.0), n_particles, n_sph, random=random)
+    return [f"a glass of {n_particles} particles: {fit}"] if fit else []
+
+
+def parameter_problems(p):
+    return glass_problems(particle_count(p), p.n_sph)
+
+
+def cost(p):
+    """Courant steps at v_sig = 2c with h from n_sph at the mean density (measured at the
+    default: 320 steps, estimated 277)."""
+    n = particle_count(p)
+    return Cost(n, courant_steps(p.t_end, smoothing_length(n, p.n_sph), 2.0 * p.sound_speed))
+
+
+def box(p):
+    return Box((1.0, 1.0, 1.0))
+
+
+def ic_defaults(p):
+    """Defaults for fields an initial-condition file may omit: at rest, at the scene's
+    temperature."""
+    return {"velocity": 0.0, "internal_energy": _internal_energy(p)}
+
+
+def _internal_energy(p):
+    # isothermal c^2 = (gamma - 1) gamma u at gamma = 5/3 (Hydro's default): see physics()
+    return p.sound_speed ** 2 / ((5.0 / 3.0) * (2.0 / 3.0))
+
+
 def initial_conditions(p):
     n = particle_count(p)
-    if n < 64:
-        raise ValueError(f"a glass needs at least 64 particles, got {n}")
     rng = np.random.default_rng(p.seed)
     position = rng.random((n, 3))
-    u = p.sound_speed ** 2  # isothermal c^2 = (gamma - 1) gamma u: see physics()
     particles = Particles(position, np.zeros((n, 3)), np.full(n, 1.0 / n),
-                          np.full(n, u / ((5.0 / 3.0) * (2.0 / 3.0))),
-                          group_names={0: "medium"})
-    return particles, Box((1.0, 1.0, 1.0)), DIMENSIONLESS
+                          np.full(n, _internal_energy(p)), group_names={0: "medium"})
+    return particles, box(p), DIMENSIONLESS
 
 
 def physics(p):
@@ -107,7 +151,7 @@ def figure(result, p, out_dir):
     return path
 
 
-def cached_glass(progress=False, **overrides):
+def cached_glass(progress=None, **overrides):
     """A relaxed glass in the unit box, from the cache or made now; returns (particles, hit)."""
     import sys
 

@@ -28,6 +28,8 @@ from spf.snapshot import git_revision
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 
 NAME = "gravity_forces"
 DESCRIPTION = ("one force evaluation of a Plummer or Hernquist sphere (Plummer softening): direct "
@@ -68,13 +70,17 @@ def default_theta():
 
 @dataclass(frozen=True)
 class Params:
-    model: str = "plummer"  # plummer | hernquist
-    n_particles: int = 1000
-    softening: float = PLUMMER_SOFTENING  # Plummer softening length eps (Henon units)
-    seed: int = 1
-    thetas: tuple = (0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)  # tree opening angles reported
-    t_end: float = 0.0  # a force comparison: no time integration
-    output_times: tuple = ()
+    model: str = parameter("plummer", "density profile of the sphere", choices=MODELS)
+    n_particles: int = parameter(1000, "particles", units="particles", minimum=2)
+    softening: float = parameter(PLUMMER_SOFTENING, "Plummer softening length eps",
+                                 units="Henon length", minimum=0.0)
+    seed: int = parameter(1, "random seed of the sphere", minimum=0)
+    thetas: tuple = parameter((0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0),
+                              "tree opening angles reported", above=0.0)
+    t_end: float = parameter(0.0, "end time: a force comparison has no time integration",
+                             units="Henon time", minimum=0.0, maximum=0.0)
+    output_times: tuple = parameter((), "extra snapshot times (none: no time integration)",
+                                    units="Henon time", minimum=0.0, maximum=0.0)
 
     def __post_init__(self):
         if self.model not in MODELS:
@@ -181,11 +187,20 @@ def sphere(model, n, seed, velocities=False):
     return np.ascontiguousarray(position), np.ascontiguousarray(velocity), mass
 
 
+def cost(p):
+    """One force evaluation (no step): spf's direct sum and REBOUND's, N^2 pairs each."""
+    return Cost(p.n_particles, 0, pairs_per_step=2.0 * p.n_particles ** 2)
+
+
+def box(p):
+    return Box(None, periodic=False)
+
+
 def initial_conditions(p):
     position, velocity, mass = sphere(p.model, p.n_particles, p.seed)
     particles = Particles(position, velocity, mass, np.zeros(p.n_particles),
                           particle_type=np.full(p.n_particles, PARTICLE_TYPE_COLLISIONLESS))
-    return particles, Box(None, periodic=False), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
 
 
 def physics(p):

@@ -36,6 +36,8 @@ from spf.physics import Gravity, Samples
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 from .gravity_forces import PLUMMER_SOFTENING, sphere, stamp
 
 NAME = "gravity_orbits"
@@ -64,13 +66,18 @@ MACHINE_EPSILON = float(np.finfo(np.float64).eps)
 
 @dataclass(frozen=True)
 class Params:
-    n_particles: int = 1000
-    seed: int = 1
-    softening: float = PLUMMER_SOFTENING  # Plummer softening length eps (Henon units)
-    dt: float = 1.0 / 128.0  # fixed step; a power of two keeps t = k dt exact
-    crossing_times: float = 3.0  # run length in t_cr (rounded up to whole steps)
-    samples_per_crossing: int = 4  # states compared (energy and positions) per t_cr
-    output_times: tuple = ()
+    n_particles: int = parameter(1000, "particles of the Plummer sphere", units="particles",
+                                 minimum=2)
+    seed: int = parameter(1, "random seed of the sphere", minimum=0)
+    softening: float = parameter(PLUMMER_SOFTENING, "Plummer softening length eps",
+                                 units="Henon length", minimum=0.0)
+    # a power of two keeps t = k dt exact
+    dt: float = parameter(1.0 / 128.0, "fixed time step", units="Henon time", above=0.0)
+    crossing_times: float = parameter(3.0, "run length (rounded up to whole steps)",
+                                      units="crossing times", above=0.0)
+    samples_per_crossing: int = parameter(4, "states compared (energy and positions) per "
+                                          "crossing time", minimum=1)
+    output_times: tuple = parameter((), "extra snapshot times", units="Henon time", minimum=0.0)
 
     def __post_init__(self):
         if not self.dt > 0.0:
@@ -155,7 +162,16 @@ def initial_conditions(p):
     position, velocity, mass = sphere("plummer", p.n_particles, p.seed, velocities=True)
     particles = Particles(position, velocity, mass, np.zeros(p.n_particles),
                           particle_type=np.full(p.n_particles, PARTICLE_TYPE_COLLISIONLESS))
-    return particles, Box(None, periodic=False), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
+
+
+def cost(p):
+    """n_steps fixed steps of spf's direct sum and REBOUND's, N^2 pairs each per step."""
+    return Cost(p.n_particles, p.n_steps, pairs_per_step=2.0 * p.n_particles ** 2)
+
+
+def box(p):
+    return Box(None, periodic=False)
 
 
 def physics(p):

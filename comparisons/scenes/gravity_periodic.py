@@ -26,6 +26,8 @@ from spf.physics import Gravity
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 from .gravity_forces import PLUMMER_SCALE, relative_errors, sphere, stamp
 
 NAME = "gravity_periodic"
@@ -56,13 +58,18 @@ def p3m_defaults():
 
 @dataclass(frozen=True)
 class Params:
-    distribution: str = "random"  # random | clustered
-    n_particles: int = 1000
-    seed: int = 3
-    mesh_ladder: tuple = ()  # n_mesh values to report (split radius held at its default)
-    split_ladder: tuple = ()  # split_cells values to report (mesh held at its default)
-    t_end: float = 0.0  # a force comparison: no time integration
-    output_times: tuple = ()
+    distribution: str = parameter("random", "particle distribution", choices=DISTRIBUTIONS)
+    n_particles: int = parameter(1000, "particles", units="particles", minimum=2)
+    seed: int = parameter(3, "random seed of the positions", minimum=0)
+    # the P3M mesh needs at least 8 cells per side (spf.gravity.periodic)
+    mesh_ladder: tuple = parameter((), "n_mesh values to report (split radius held at its "
+                                   "default)", units="cells per side", minimum=8)
+    split_ladder: tuple = parameter((), "split_cells values to report (mesh held at its "
+                                    "default)", units="mesh cells", above=0.0)
+    t_end: float = parameter(0.0, "end time: a force comparison has no time integration",
+                             units="code time", minimum=0.0, maximum=0.0)
+    output_times: tuple = parameter((), "extra snapshot times (none: no time integration)",
+                                    units="code time", minimum=0.0, maximum=0.0)
 
     def __post_init__(self):
         if self.distribution not in DISTRIBUTIONS:
@@ -136,7 +143,16 @@ def initial_conditions(p):
     n = len(position)
     particles = Particles(position, np.zeros((n, 3)), np.full(n, 1.0 / n), np.zeros(n),
                           particle_type=np.full(n, PARTICLE_TYPE_COLLISIONLESS))
-    return particles, Box((BOX, BOX, BOX)), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
+
+
+def cost(p):
+    """One P3M force evaluation (no step) and the Ewald reference, ~N^2 pairs."""
+    return Cost(p.n_particles, 0, pairs_per_step=2.0 * p.n_particles ** 2)
+
+
+def box(p):
+    return Box((BOX, BOX, BOX))
 
 
 def physics(p):

@@ -32,9 +32,11 @@ from spf.physics import Conservation
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
-from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles
+from ..common.cost import Cost, courant_steps, smoothing_length
+from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
 from ..common.engine_options import HydroOptions, hydro_spec
-from .glass import cached_glass, tile
+from ..common.parameters import parameter
+from .glass import cached_glass, glass_problems, tile
 from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_values,
                        periodic_offset, profile_figure)
 
@@ -75,14 +77,18 @@ FIELDS = ("density", "radial velocity", "pressure")
 
 @dataclass(frozen=True)
 class Params(HydroOptions):
-    resolution: int = 32  # particles per unit length (per side of the unit box)
-    glass_n_per_side: int = 16  # the glass tile; resolution must be a multiple of it
-    glass_seed: int = 0
+    resolution: int = parameter(32, "particles per unit length (per side of the unit box)",
+                                units="1/code length", minimum=1)
+    glass_n_per_side: int = parameter(16, "particles per side of the glass tile; resolution "
+                                      "must be a multiple of it", units="particles", minimum=1)
+    glass_seed: int = parameter(0, "random seed of the glass tile", minimum=0)
     # "glass": particles from the scene's own glass; "peer": the very particles the peer
     # code (SWIFT, reference/peers) ran from, at resolution 32
-    initial_particles: str = "glass"
-    t_end: float = 0.05
-    output_times: tuple = ()
+    initial_particles: str = parameter("glass", "initial particles: the scene's own glass, or "
+                                       "the ones the peer code ran from",
+                                       choices=INITIAL_PARTICLES)
+    t_end: float = parameter(0.05, "end time", units="code time", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     def __post_init__(self):
         if self.initial_particles not in INITIAL_PARTICLES:
@@ -90,10 +96,44 @@ class Params(HydroOptions):
                              f"got {self.initial_particles!r}")
 
 
+def parameter_problems(p):
+    if p.initial_particles == "peer":
+        lines = peer_problems("sedov", p.resolution)
+    else:
+        lines = glass_problems(p.glass_n_per_side ** 3, p.n_sph)
+        if p.resolution % p.glass_n_per_side:
+            lines.append(f"resolution ({p.resolution}) must be a multiple of "
+                         f"glass_n_per_side ({p.glass_n_per_side}) so that whole glass tiles "
+                         "fill the unit box")
+    # The profiles reach 1.2 R (the L1 shell): it must fit inside the half box around the centre.
+    t_max = (0.5 / SHELL[1] / sedov.sedov_xi0(GAMMA)) ** 2.5 * (DENSITY / ENERGY) ** 0.5
+    if p.t_end > t_max:
+        lines.append(f"t_end = {p.t_end:g} puts the shell r < {SHELL[1]:g} R beyond half "
+                     f"the unit box; valid: t_end <= {t_max:.4g}")
+    return lines
+
+
+def cost(p):
+    """Particles: resolution^3. Steps: the Courant limit in the shocked shell integrated over
+    the blast, int v_sig / (C h) dt = (v_sig / v_s) R(t_end) / (C h_shell): v_sig = 2 c_2 + 3 v_2
+    behind a strong shock (v_2 = 2 v_s/(gamma+1), c_2^2 = 2 gamma (gamma-1) v_s^2/(gamma+1)^2)
+    and h_shell at the jump's density (gamma+1)/(gamma-1) rho0 (measured 73 steps at 16,
+    estimated 86)."""
+    v2 = 2.0 / (GAMMA + 1.0)
+    c2 = (2.0 * GAMMA * (GAMMA - 1.0)) ** 0.5 / (GAMMA + 1.0)
+    shell = smoothing_length(PEAK_DENSITY_EXACT * p.resolution ** 3, p.n_sph)
+    radius = sedov.shock_radius(ENERGY, DENSITY, p.t_end, GAMMA)
+    return Cost(p.resolution ** 3, courant_steps(radius, shell, 2.0 * c2 + 3.0 * v2))
+
+
+def box(p):
+    return Box((1.0, 1.0, 1.0))
+
+
 def initial_conditions(p):
     if p.initial_particles == "peer":
-        particles, box = peer_initial_particles("sedov", p.resolution)
-        return particles, box, DIMENSIONLESS
+        particles, peer_box = peer_initial_particles("sedov", p.resolution)
+        return particles, peer_box, DIMENSIONLESS
     if p.resolution % p.glass_n_per_side:
         raise ValueError(f"resolution ({p.resolution}) must be a multiple of glass_n_per_side "
                          f"({p.glass_n_per_side}) so that whole glass tiles fill the unit box")
@@ -107,7 +147,7 @@ def initial_conditions(p):
     u = np.full(n, PRESSURE / ((GAMMA - 1.0) * DENSITY))
     u += deposit_energy(position, mass, p.n_sph, p.kernel) / mass
     particles = Particles(position, np.zeros((n, 3)), np.full(n, mass), u)
-    return particles, Box((1.0, 1.0, 1.0)), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
 
 
 def deposit_energy(position, mass, n_sph, kernel):

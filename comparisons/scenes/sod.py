@@ -33,9 +33,11 @@ from spf.particles import Box, Particles
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
-from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles
+from ..common.cost import Cost, courant_steps, smoothing_length
+from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
 from ..common.engine_options import HydroOptions, hydro_spec
-from .glass import cached_glass, tile
+from ..common.parameters import parameter
+from .glass import cached_glass, glass_problems, tile
 from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_value,
                        profile_figure)
 
@@ -70,14 +72,21 @@ FIELDS = ("density", "velocity", "pressure")
 
 @dataclass(frozen=True)
 class Params(HydroOptions):
-    resolution: int = 64  # left-state particles per unit length along x (SWIFT: 64, 128)
-    glass_n_per_side: int = 8  # the glass tile; resolution must be a multiple of 4x this
-    glass_seed: int = 0
+    resolution: int = parameter(64, "left-state particles per unit length along x (SWIFT: 64, "
+                                "128)", units="1/code length", minimum=1)
+    glass_n_per_side: int = parameter(8, "particles per side of the glass tile; resolution "
+                                      "must be a multiple of 4x this", units="particles",
+                                      minimum=1)
+    glass_seed: int = parameter(0, "random seed of the glass tile", minimum=0)
     # "glass": particles from the scene's own glass; "peer": the very particles the peer
     # code (SWIFT, reference/peers) ran from, at resolution 32
-    initial_particles: str = "glass"
-    t_end: float = 0.2
-    output_times: tuple = ()
+    initial_particles: str = parameter("glass", "initial particles: the scene's own glass, or "
+                                       "the ones the peer code ran from",
+                                       choices=INITIAL_PARTICLES)
+    t_end: float = parameter(0.2, "end time; the exact solution holds while the mirrored "
+                             "interface's waves stay outside the window, until 0.28",
+                             units="code time", above=0.0, below=0.28)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     def __post_init__(self):
         if self.initial_particles not in INITIAL_PARTICLES:
@@ -97,14 +106,38 @@ def _tile_counts(p):
     return left, right
 
 
+def parameter_problems(p):
+    if p.initial_particles == "peer":
+        return peer_problems("sod", p.resolution)
+    try:
+        _tile_counts(p)
+    except ValueError as error:
+        return [str(error)]
+    return glass_problems(p.glass_n_per_side ** 3, p.n_sph)
+
+
+def cost(p):
+    """Particles: res^3/4 on the left, 1/8 of that on the right. Steps: Courant on the left
+    state's h with v_sig = 2 c_L + u* (the star-state speed; measured 67 and 122 steps at
+    resolutions 32 and 64, estimated 65 and 129)."""
+    c_left = math.sqrt(GAMMA * LEFT[2] / LEFT[0])
+    _, u_star = riemann.star_state(*LEFT, *RIGHT, GAMMA)
+    h = smoothing_length(LEFT[0] * p.resolution ** 3, p.n_sph)
+    return Cost(9 * p.resolution ** 3 // 32, courant_steps(p.t_end, h, 2 * c_left + abs(u_star)))
+
+
+def box(p):
+    return Box(BOX)
+
+
 def initial_conditions(p):
     """Equal-mass glass particles: left tile edge G/n, right tile edge 2G/n (density 1/8); or
     the peer runs' own initial particles (``initial_particles="peer"``)."""
     if p.initial_particles == "peer":
-        particles, box = peer_initial_particles(
+        particles, peer_box = peer_initial_particles(
             "sod", p.resolution, group=lambda x: x[:, 0] >= INTERFACE,
             group_names={0: "left", 1: "right"})
-        return particles, box, DIMENSIONLESS
+        return particles, peer_box, DIMENSIONLESS
     left_tiles, right_tiles = _tile_counts(p)
     glass, _ = cached_glass(n_per_side=p.glass_n_per_side, seed=p.glass_seed, n_sph=p.n_sph,
                             kernel=p.kernel)
@@ -120,7 +153,7 @@ def initial_conditions(p):
     group = (np.arange(n) >= n_left).astype(np.int32)
     particles = Particles(position, np.zeros((n, 3)), np.full(n, mass), u, group=group,
                           group_names={0: "left", 1: "right"})
-    return particles, Box(BOX), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
 
 
 def physics(p):

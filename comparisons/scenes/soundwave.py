@@ -28,8 +28,10 @@ from spf.particles import Box, Particles
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost, courant_steps, periodic_fit_problem, smoothing_length
 from ..common.engine_options import HydroOptions, hydro_spec
-from .glass import cached_glass, tile
+from ..common.parameters import parameter
+from .glass import cached_glass, glass_problems, tile
 from ..common.profiles import convergence_order, l1_per_particle, measured_value, profile_figure
 
 NAME = "soundwave"
@@ -40,6 +42,7 @@ GAMMA = 5.0 / 3.0
 DENSITY = 1.0
 SOUND_SPEED = 1.0
 WAVELENGTH = 1.0
+INITIALS = ("lattice", "glass")
 NEWTON_TOLERANCE = 1e-15  # of the displacement solve, far below A^2 = 1e-8
 BALSARA_EPSILON = 1e-4  # as spf.hydro (Balsara 1995), for the predicted damping only
 
@@ -63,17 +66,50 @@ PHASE_ORDER = 1.5  # 25 % margin on it
 
 @dataclass(frozen=True)
 class Params(HydroOptions):
-    resolution: int = 32  # particles per wavelength along x
-    initial: str = "lattice"  # lattice | glass
-    amplitude: float = 1e-4  # delta rho / rho (issue 3)
-    transverse_particles: int = 8  # across y and z (for a glass: the tile's n_per_side)
+    resolution: int = parameter(32, "particles per wavelength along x",
+                                units="1/wavelength", minimum=1)
+    initial: str = parameter("lattice", "unperturbed particles: a cubic lattice or a tiled glass",
+                             choices=INITIALS)
+    # issue 3; below 1 so that the density rho0 (1 + A sin kx) stays positive
+    amplitude: float = parameter(1e-4, "density amplitude delta rho / rho", above=0.0, below=1.0)
+    transverse_particles: int = parameter(8, "particles across y and z (for a glass: the tile's "
+                                          "n_per_side)", units="particles", minimum=1)
     # 57, not the paper's 52: on a cubic lattice 52 falls inside the sqrt(5) dx shell (33 < 52
     # < 57), so a 1e-4 compression moves whole shells across 2h and the counted N_neigh (and h)
     # jumps by 24; 57 closes the shell (2h = 2.34 dx, between the sqrt(5) and sqrt(6) shells).
-    n_sph: int = 57
-    glass_seed: int = 0
-    t_end: float = 1.0  # one period
-    output_times: tuple = ()
+    n_sph: int = parameter(57, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    glass_seed: int = parameter(0, "random seed of the glass tile", minimum=0)
+    t_end: float = parameter(1.0, "end time (1 = one period)", units="periods", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="periods", minimum=0.0)
+
+
+def parameter_problems(p):
+    lines = []
+    if p.initial == "glass":
+        if p.resolution % p.transverse_particles:
+            lines.append(f"resolution ({p.resolution}) must be a multiple of "
+                         f"transverse_particles ({p.transverse_particles}) to tile the glass "
+                         "along x")
+        lines += glass_problems(p.transverse_particles ** 3, p.n_sph)
+    width = p.transverse_particles / p.resolution
+    fit = periodic_fit_problem((WAVELENGTH, width, width), DENSITY * p.resolution ** 3, p.n_sph)
+    if fit:
+        lines.append(f"transverse_particles = {p.transverse_particles}: {fit}")
+    return lines
+
+
+def cost(p):
+    """Particles: resolution x transverse_particles^2. Steps: Courant at v_sig = 2 c_s (measured
+    183 at the default, estimated 179)."""
+    h = smoothing_length(DENSITY * p.resolution ** 3, p.n_sph)
+    return Cost(p.resolution * p.transverse_particles ** 2,
+                courant_steps(p.t_end * WAVELENGTH / SOUND_SPEED, h, 2.0 * SOUND_SPEED))
+
+
+def box(p):
+    width = p.transverse_particles / p.resolution
+    return Box((WAVELENGTH, width, width))
 
 
 def _unperturbed(p):
@@ -89,7 +125,7 @@ def _unperturbed(p):
                              f"transverse_particles ({nt}) to tile the glass along x")
         glass, _ = cached_glass(n_per_side=nt, seed=p.glass_seed, n_sph=p.n_sph, kernel=p.kernel)
         return tile(glass, (p.resolution // nt, 1, 1), (width, width, width)), width
-    raise ValueError(f"unknown initial {p.initial!r}; valid: lattice, glass")
+    raise ValueError(f"unknown initial {p.initial!r}; valid: {', '.join(INITIALS)}")
 
 
 def displace(x0, amplitude, wavenumber):
@@ -115,7 +151,7 @@ def initial_conditions(p):
     u = u0 * (1.0 + wave) ** (GAMMA - 1.0)
     mass = DENSITY * WAVELENGTH * width * width / n
     particles = Particles(position, velocity, np.full(n, mass), u)
-    return particles, Box((WAVELENGTH, width, width)), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
 
 
 def physics(p):
