@@ -113,6 +113,7 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
             next_output += 1
         if reorder_every and state.step % reorder_every == 0 and state.cell_order is not None:
             _reorder(state, terms)
+        if callable(progress): progress(state)  # noqa: E701 (a reporter; its truth shows the bar)
         if show:
             bar.n = min(state.time, t_end)
             bar.refresh()

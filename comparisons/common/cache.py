@@ -9,8 +9,10 @@ state it already has.
 import hashlib
 import json
 import os
+import sys
 from pathlib import Path
 
+from spf.errors import InputError
 from spf.snapshot import read_snapshot, write_snapshot
 
 
@@ -31,16 +33,20 @@ def cache_key(scene, p):
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def cached_end_state(scene, overrides, progress=False):
+def cached_end_state(scene, overrides, progress=None):
     """The particles at the end of ``scene`` run with ``overrides``: (particles, box, hit)."""
+    from ..harness.progress import log
     from ..harness.runner import params_dict, resolve_params, run_scene
 
     p = resolve_params(scene, overrides)
     path = cache_dir() / scene.NAME / f"{scene.NAME}_{cache_key(scene, p)}.hdf5"
     if path.exists():
-        particles, box, _, _ = read_snapshot(path)
-        return particles, box, True
-    result, _, _ = run_scene(scene, overrides, progress=progress)
+        try:
+            particles, box, _, _ = read_snapshot(path)
+            return particles, box, True
+        except InputError as error:  # a damaged entry is made again, not trusted
+            log(f"spf: cache entry unusable, made again: {error.problems[0]}", sys.stderr)
+    result, _, _ = run_scene(scene, overrides, progress=progress, case="for the cache")
     _, box, units = scene.initial_conditions(p)
     write_snapshot(path, result.particles, box, result.time, units=units,
                    parameters=params_dict(p), code={"purpose": f"cached {scene.NAME} end state"})

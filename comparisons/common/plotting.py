@@ -20,3 +20,25 @@ def stamp_figure(fig, result, specs):
     fig.text(0.01, 0.005, provenance_text(result, specs), fontsize=7, color="0.35",
              ha="left", va="bottom")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
+
+
+def save_figure(fig, path, **kwargs):
+    """fig.savefig through a temporary file in the same folder and a rename (0644), so a kill
+    leaves the previous complete figure or none."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(path)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".",
+                                         suffix=path.suffix)
+    os.close(handle)
+    try:
+        fig.savefig(temporary, dpi=kwargs.pop("dpi", 110), **kwargs)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+    return path

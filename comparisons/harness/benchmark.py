@@ -5,7 +5,6 @@ what each loop iterates over. Timings are the best of ``repeats`` after a warm-u
 compilation is excluded; the compile cost is reported separately by ``spf benchmark --startup``.
 """
 
-import json
 import os
 import subprocess
 import sys
@@ -20,7 +19,10 @@ from spf.neighbours import neighbour_list
 from spf.particles import Box
 from spf.symmetrisation import symmetrisation_id
 
+from ..common.jsonio import write_json
 from ..scenes.glass import cached_glass, tile
+
+GLASS_SIDE = 16  # the tile: a 16^3 glass (4,096 particles)
 
 
 def _best(function, repeats):
@@ -33,7 +35,7 @@ def _best(function, repeats):
     return min(times)
 
 
-def engine_benchmark(tiles=3, glass_side=16, n_sph=52, symmetrisation="arithmetic",
+def engine_benchmark(tiles=3, glass_side=GLASS_SIDE, n_sph=52, symmetrisation="arithmetic",
                      repeats=3):
     """Time neighbour search, density and force loops on a tiled glass; returns a dict."""
     glass, _ = cached_glass(n_per_side=glass_side)
@@ -86,7 +88,8 @@ def engine_benchmark(tiles=3, glass_side=16, n_sph=52, symmetrisation="arithmeti
 def startup_benchmark():
     """Wall time of a tiny `spf run glass` in a fresh process: cold (empty numba cache is not
     forced here; run after clearing __pycache__ for a true cold number) and cached."""
-    command = [sys.executable, "-m", "comparisons.scenes.cli", "run", "glass", "--set", "n_per_side=6",
+    command = [sys.executable, "-m", "comparisons.harness.cli", "run", "glass", "--overwrite",
+               "--set", "n_per_side=6",
                "--set", "t_end=0.001", "--set", "n_sph=32", "--out",
                os.path.join(os.environ.get("TMPDIR", "/tmp"), "spf_startup")]
     times = []
@@ -104,6 +107,5 @@ def main(tiles=3, startup=False, out=None):
     for key, value in result.items():
         print(f"{key:>24}: {value:.4g}" if isinstance(value, float) else f"{key:>24}: {value}")
     if out:
-        with open(out, "w") as f:
-            json.dump(result, f, indent=2)
+        write_json(out, result)
     return result

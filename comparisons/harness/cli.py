@@ -1,33 +1,83 @@
-"""The ``spf`` command line: list scenes, run one, run the verification report."""
+"""The ``spf`` command line: list scenes, run one, run the verification report.
+
+Exit codes (one meaning each, also in ``spf --help`` and the README): 0 every check passed;
+1 a check failed; 2 usage or input error; 3 the numerics broke down; 4 an internal error (a bug).
+No traceback unless ``--debug``; every message is one line naming what is wrong.
+"""
 
 import argparse
 import dataclasses
+import os
 import sys
+import traceback
 
+EXIT_PASSED = 0
+EXIT_FAILED = 1
 EXIT_USAGE = 2
+EXIT_NUMERICS = 3
+EXIT_INTERNAL = 4
+
+EXIT_CODES = """exit codes:
+  0  every check passed
+  1  a check failed (the engine ran, and a result missed its tolerance)
+  2  usage or input error: a bad parameter value or range, an unreadable or inconsistent
+     input file, an unusable or busy output folder, a run beyond the cost limits without
+     --force, a verify that ran no checks; nothing is left in the output folder
+  3  the run was stopped because its numerics broke down (NaN or inf in the state, time
+     step collapsed, energy negative, step budget spent)
+  4  internal error: a bug in spf (rerun with --debug for the traceback, and report it)
+Messages are one line each; --debug adds the traceback."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (argparse prints the usage block too)."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _out(text=""):
+    print(text, flush=True)
 
 
 def _scenes(args):
+    from ..common import cost as cost_module
+    from ..common.parameters import describe
     from .registry import get_scene, scene_names
 
+    if args.scene:
+        scene = get_scene(args.scene)
+        _out(f"{scene.NAME}: {scene.DESCRIPTION}")
+        _out(f"parameters (change with: spf run {scene.NAME} --set NAME=VALUE):")
+        for row in describe(scene.Params):
+            units = f"{row['units']}; " if row["units"] else ""
+            _out(f"  {row['name']} = {row['default']!r}  [{row['type']}, {units}valid: "
+                 f"{row['valid']}]")
+            _out(f"      {row['meaning']}")
+        if hasattr(scene, "cost"):
+            _out(f"at the defaults, {cost_module.summary(scene.cost(scene.Params()))}")
+        return EXIT_PASSED
     for name in scene_names():
         scene = get_scene(name)
-        print(f"{name}: {scene.DESCRIPTION}")
-        for f in dataclasses.fields(scene.Params):
-            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
-            print(f"    {f.name} = {default!r}")
-    return 0
+        _out(f"{name}: {scene.DESCRIPTION}")
+        defaults = ", ".join(f"{row['name']}={row['default']!r}" for row in describe(scene.Params))
+        _out(f"    {defaults}")
+    _out("'spf scenes SCENE' shows each parameter of a scene with its meaning, units and range.")
+    return EXIT_PASSED
 
 
 def _parse_sets(pairs):
     from .runner import SceneError
 
-    overrides = {}
+    overrides, bad = {}, []
     for pair in pairs or []:
         if "=" not in pair:
-            raise SceneError(f"--set expects KEY=VALUE, got {pair!r}")
+            bad.append(f"--set expects KEY=VALUE, got {pair!r}")
+            continue
         key, value = pair.split("=", 1)
         overrides[key.strip()] = value.strip()
+    if bad:
+        raise SceneError(bad)
     return overrides
 
 
@@ -39,20 +89,24 @@ def _run(args):
 
     scene = get_scene(args.scene)
     out = Path(args.out) if args.out else Path("runs") / args.scene
-    _, checks, summary = run_scene(scene, _parse_sets(args.set), out, ic=args.ic)
+    _, checks, summary = run_scene(scene, _parse_sets(args.set), out, ic=args.ic,
+                                   existing="clear" if args.overwrite else "refuse",
+                                   force=args.force)
     for c in checks:
         if c.judged:
-            print(f"{c.status()}  {c.check}: {c.measured:.6g} "
-                  f"(expected {c.expected:.6g}, tolerance {c.tolerance:.6g} {c.units})")
+            _out(f"{c.status()}  {c.check}: {c.measured:.6g} "
+                 f"(expected {c.expected:.6g}, tolerance {c.tolerance:.6g} {c.units})")
         else:
-            print(f"INFO  {c.check}: {c.measured:.6g} {c.units}"
-                  + (f" (+- {c.tolerance:.3g})" if c.tolerance == c.tolerance else ""))
-    print(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
-          f"{summary['n_particles']} particles -> {out}")
-    return 0 if summary["passed"] else 1
+            _out(f"INFO  {c.check}: {c.measured:.6g} {c.units}"
+                 + (f" (+- {c.tolerance:.3g})" if c.tolerance == c.tolerance else ""))
+    _out(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
+         f"{summary['n_particles']} particles -> {out}")
+    return EXIT_PASSED if summary["passed"] else EXIT_FAILED
 
 
 def _verify(args):
+    from spf.errors import InputError
+
     from .verify import StoredRunError, verify
 
     try:
@@ -60,61 +114,100 @@ def _verify(args):
                          stored_only=args.stored_only, source=args.source, jobs=args.jobs,
                          executor=args.executor, scheduler=args.scheduler)
     except StoredRunError as error:
-        print(f"spf: error: {error}", file=sys.stderr)
-        return EXIT_USAGE
-    if outcome.status == 2:
-        print(f"spf: error: {outcome.message}", file=sys.stderr)
-        return EXIT_USAGE
-    print(f"report: {outcome.out / 'report.md'}  results: {outcome.out / 'results.csv'}  "
-          f"{'ALL PASSED' if outcome.status == 0 else 'SOME CHECKS FAILED'} ({outcome.message})")
+        raise InputError(str(error)) from None
+    if outcome.status == EXIT_USAGE:
+        raise InputError(outcome.message)
+    _out(f"report: {outcome.out / 'report.md'}  results: {outcome.out / 'results.csv'}  "
+         f"{'ALL PASSED' if outcome.status == 0 else 'SOME CHECKS FAILED'} ({outcome.message})")
     return outcome.status
 
 
 def _compare(args):
     from .compare import compare_symmetrisations
 
-    out = compare_symmetrisations(args.scene, args.variants, _parse_sets(args.set), args.out)
-    print(f"comparison: {out / 'comparison.md'}")
-    return 0
+    out, passed = compare_symmetrisations(args.scene, args.variants, _parse_sets(args.set),
+                                          args.out, overwrite=args.overwrite, force=args.force)
+    _out(f"comparison: {out / 'comparison.md'}  "
+         f"{'ALL PASSED' if passed else 'SOME CHECKS FAILED'}")
+    return EXIT_PASSED if passed else EXIT_FAILED
 
 
 def _benchmark(args):
-    from .benchmark import main as benchmark
+    from ..common import cost as cost_module
+    from .benchmark import GLASS_SIDE, main as benchmark
+    from .runner import SceneError
 
+    estimate = cost_module.Cost(GLASS_SIDE ** 3 * args.tiles ** 3, 0)
+    refusals = cost_module.refusals(estimate, "benchmark")
+    if refusals and not args.force:
+        raise SceneError(refusals)
     benchmark(tiles=args.tiles, startup=args.startup, out=args.json)
-    return 0
+    return EXIT_PASSED
+
+
+def _positive_int(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expects a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def _common(parser):
+    parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                        help="print the traceback of an error")
 
 
 def build_parser():
-    parser = argparse.ArgumentParser(
-        prog="spf",
+    parser = _Parser(
+        prog="spf", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_CODES,
         description="spf: cross-code verification of smoothed particle hydrodynamics. "
                     "A hydra-style SPH engine checked against analytic solutions and the "
                     "cold-clump drag tests of Tittley, Pearce & Couchman 2001.")
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("scenes", help="list the scenes and their parameters with defaults",
-                       description="List every scene with a one-line description and its "
-                                   "parameters (name = default). Any of them can be changed "
-                                   "with 'spf run SCENE --set KEY=VALUE'.")
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an error")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def command(name, **kwargs):
+        p = sub.add_parser(name, formatter_class=argparse.RawDescriptionHelpFormatter,
+                           epilog=EXIT_CODES, **kwargs)
+        _common(p)
+        return p
+
+    p = command("scenes", help="list the scenes, or one scene's parameters",
+                description="List every scene with a one-line description and its parameters "
+                            "(name=default); 'spf scenes SCENE' shows each parameter of one "
+                            "scene with its meaning, units and valid range. Any of them can be "
+                            "changed with 'spf run SCENE --set KEY=VALUE'.")
+    p.add_argument("scene", nargs="?", help="a scene name: show its parameters in full")
     p.set_defaults(func=_scenes)
-    p = sub.add_parser("run", help="run one scene",
-                       description="Run one scene; writes snapshot_NNNN.hdf5 (GADGET/SWIFT "
-                                   "HDF5 layout) at the scene's output times, params.json and "
-                                   "metrics.json to --out. Exit code 0 if all of its checks "
-                                   "pass, 1 if any fails, 2 on a usage error.")
+    p = command("run", help="run one scene",
+                description="Run one scene; writes snapshot_NNNN.hdf5 (GADGET/SWIFT HDF5 "
+                            "layout) at the scene's output times, params.json, metrics.json, "
+                            "its figure and run.log to --out. Parameters, the initial-condition "
+                            "file, the output folder and the cost are checked before any work. "
+                            "An output folder belongs to one run: a folder holding another "
+                            "run's files is refused unless --overwrite, and a folder in use by "
+                            "a running spf is refused at once.")
     p.add_argument("scene", help="scene name (see 'spf scenes')")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene parameter (repeatable), e.g. --set symmetrisation=harmonic")
-    p.add_argument("--ic", metavar="SNAPSHOT", help="take the initial particles from a snapshot")
+    p.add_argument("--ic", metavar="SNAPSHOT", help="take the initial particles from a snapshot "
+                   "(checked as a whole first; its box must be the scene's)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENE)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="clear an output folder that holds another run's files first")
+    p.add_argument("--force", action="store_true",
+                   help="run even if the estimated memory, steps or work exceed the limits")
     p.set_defaults(func=_run)
-    p = sub.add_parser("verify", help="run the verification report",
-                       description="Run every scene of a tier and write DIR/results.csv (one row "
-                                   "per check), DIR/report.md and DIR/report.html. A stored run "
-                                   "is reused (--resume, --stored-only) only when its parameters "
-                                   "and the hash of the code that made it match. Exit code 0 if "
-                                   "every check passed, 1 if one failed or a case is missing, "
-                                   "2 if the tier ran no checks.")
+    p = command("verify", help="run the verification report",
+                description="Run every scene of a tier and write DIR/results.csv (one row "
+                            "per check), DIR/report.md and DIR/report.html. A stored run "
+                            "is reused (--resume, --stored-only) only when its parameters "
+                            "and the hash of the code that made it match. Exit code 0 if "
+                            "every check passed, 1 if one failed or a case is missing, "
+                            "2 if the tier ran no checks.")
     p.add_argument("--tier", choices=("quick", "full", "stress", "ablation"), default="quick",
                    help="quick: low resolution, minutes; full: resolution ladders and the "
                         "paper's models, hours; stress: numerical stability; ablation: the "
@@ -131,7 +224,7 @@ def build_parser():
                         "code hash differ are listed as stale and left out of the verdicts")
     p.add_argument("--from", dest="source", metavar="DIR",
                    help="with --stored-only: the folder holding the stored runs")
-    p.add_argument("--jobs", type=int, default=1, metavar="N",
+    p.add_argument("--jobs", type=_positive_int, default=1, metavar="N",
                    help="run N cases at once in separate processes, one numba thread each "
                         "(default 1)")
     p.add_argument("--executor", choices=("local", "dask"), default="local",
@@ -139,41 +232,119 @@ def build_parser():
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="with --executor dask: the scheduler's address (tcp://host:8786)")
     p.set_defaults(func=_verify)
-    p = sub.add_parser("compare-symmetrisation",
-                       help="run one scene under several force symmetrisations, side by side",
-                       description="Run SCENE once per symmetrisation (kernel, arithmetic, "
-                                   "harmonic, geometric by default) and write comparison.csv, "
-                                   "comparison.md (checks x variants) and comparison.png.")
+    p = command("compare-symmetrisation",
+                help="run one scene under several force symmetrisations, side by side",
+                description="Run SCENE once per symmetrisation (kernel, arithmetic, "
+                            "harmonic, geometric by default) and write comparison.csv, "
+                            "comparison.md (checks x variants) and comparison.png.")
     p.add_argument("--scene", required=True, help="scene name (see 'spf scenes')")
     p.add_argument("--variants", nargs="+", metavar="NAME",
                    help="symmetrisations to run (default: all four)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scene parameter for every variant (repeatable)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="clear an output folder that holds another comparison's files first")
+    p.add_argument("--force", action="store_true",
+                   help="run even if the estimated cost of a variant exceeds the limits")
     p.set_defaults(func=_compare)
-    p = sub.add_parser("benchmark", help="time the engine's neighbour, density and force loops",
-                       description="Time the neighbour search, density and force loops on a "
-                                   "tiled 16^3 glass (tiles^3 copies; 3 gives 110,592 particles) "
-                                   "and print ns per stored neighbour pair. Set NUMBA_NUM_THREADS "
-                                   "to choose the thread count.")
-    p.add_argument("--tiles", type=int, default=3, help="glass tiles per side (default 3)")
+    p = command("benchmark", help="time the engine's neighbour, density and force loops",
+                description="Time the neighbour search, density and force loops on a "
+                            "tiled 16^3 glass (tiles^3 copies; 3 gives 110,592 particles) "
+                            "and print ns per stored neighbour pair. Set NUMBA_NUM_THREADS "
+                            "to choose the thread count.")
+    p.add_argument("--tiles", type=_positive_int, default=3,
+                   help="glass tiles per side, >= 1 (default 3)")
     p.add_argument("--startup", action="store_true",
                    help="also time a tiny 'spf run glass' in a fresh process, twice")
     p.add_argument("--json", metavar="FILE", help="write the numbers to a JSON file")
+    p.add_argument("--force", action="store_true",
+                   help="run even if the estimated memory exceeds the limit")
     p.set_defaults(func=_benchmark)
     return parser
 
 
+class _PipeSafe:
+    """stdout that, once its reader has gone (``spf scenes | head``), discards the rest instead
+    of raising BrokenPipeError; the run and its exit code are unaffected."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self._broken = False
+
+    def write(self, text):
+        if not self._broken:
+            try:
+                return self._stream.write(text)
+            except BrokenPipeError:
+                self._break()
+        return len(text)
+
+    def flush(self):
+        if not self._broken:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._break()
+
+    def _break(self):
+        self._broken = True
+        try:  # so that the interpreter's own flush at exit finds a sink, not a broken pipe
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+        except (OSError, ValueError, AttributeError):
+            pass
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _first_line(error):
+    text = str(error).strip()
+    return text.splitlines()[0] if text else type(error).__name__
+
+
 def main(argv=None):
-    from .runner import SceneError
+    from spf.errors import InputError, NumericalBreakdown
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    debug = getattr(args, "debug", False)
+    stdout = sys.stdout
+    sys.stdout = _PipeSafe(stdout)
+
+    def fail(code, lines):
+        for line in lines:
+            print(line, file=sys.stderr)
+        if debug:
+            traceback.print_exc()
+        return code
+
     try:
         return args.func(args)
-    except SceneError as error:
-        print(f"spf: error: {error}", file=sys.stderr)
-        return EXIT_USAGE
+    except InputError as error:
+        return fail(EXIT_USAGE, [f"spf: error: {line}" for line in error.problems])
+    except NumericalBreakdown as error:
+        return fail(EXIT_NUMERICS, [f"spf: stopped, the numerics broke down: "
+                                    f"{_first_line(error)}"])
+    except MemoryError:
+        return fail(EXIT_USAGE, ["spf: error: out of memory; use fewer particles (see the "
+                                 "estimate in run.log)"])
+    except OSError as error:
+        where = f": {error.filename}" if error.filename else ""
+        return fail(EXIT_USAGE, [f"spf: error: {error.strerror or _first_line(error)}{where}"])
+    except KeyboardInterrupt:
+        return fail(130, ["spf: interrupted"])
+    except Exception as error:  # a bug: say so in one line; --debug gives the traceback
+        return fail(EXIT_INTERNAL, [f"spf: internal error: {type(error).__name__}: "
+                                    f"{_first_line(error)} (a bug in spf; rerun with --debug "
+                                    "for the traceback)"])
+    finally:
+        try:
+            sys.stdout.flush()
+        finally:
+            sys.stdout = stdout
 
 
 if __name__ == "__main__":

@@ -14,46 +14,71 @@ import pandas as pd
 from spf.symmetrisation import SYMMETRISATIONS
 from spf.snapshot import git_revision
 
+from ..common.plotting import save_figure
+
+from ..common import cost
+from ..common.jsonio import write_atomic
+from .outputs import RunFolder
 from .registry import get_scene
-from .runner import SceneError, resolve_params, run_scene
+from .runner import SceneError, estimate_cost, resolve_params, run_scene
 
 
 def compare_symmetrisations(scene_name, variants=None, overrides=None, out_dir=None,
-                            log=print):
+                            log=print, overwrite=False, force=True):
+    """Run the scene per variant; returns (out, passed) with passed True only if every judged
+    check of every variant passed. Everything is checked before the first run: the variants,
+    the overrides (per variant), each variant's cost (unless ``force``) and the output folder
+    (refused when it holds another comparison's files, unless ``overwrite``)."""
     scene = get_scene(scene_name)
     variants = list(variants or SYMMETRISATIONS)
     bad = [v for v in variants if v not in SYMMETRISATIONS]
     if bad:
         raise SceneError(f"unknown symmetrisation(s) {bad}; valid: {', '.join(SYMMETRISATIONS)}")
     overrides = dict(overrides or {})
+    refusals = []
     for variant in variants:  # reject bad overrides before running anything
-        resolve_params(scene, {**overrides, "symmetrisation": variant})
+        p = resolve_params(scene, {**overrides, "symmetrisation": variant})
+        estimate = estimate_cost(scene, p)
+        if estimate is not None and not force:
+            refusals += [line for line in cost.refusals(estimate, scene.NAME)
+                         if line not in refusals]
+    if refusals:
+        raise SceneError(refusals)
     out = Path(out_dir or Path("runs") / f"compare_{scene_name}")
-    out.mkdir(parents=True, exist_ok=True)
-    rows, walls = [], {}
-    for variant in variants:
-        log(f"[spf compare] {scene_name} with {variant} symmetrisation ...")
-        _, checks, summary = run_scene(scene, {**overrides, "symmetrisation": variant},
-                                       out / variant, case=variant, write_snapshots=False)
-        walls[variant] = summary["wall_s"]
-        for c in checks:
-            rows.append({"variant": variant, **c.row()})
-    table = pd.DataFrame(rows)
-    table.to_csv(out / "comparison.csv", index=False)
-    wide = table.pivot_table(index="check", columns="variant", values="measured",
-                             aggfunc="first", sort=False)[variants]
-    lines = [f"# {scene_name}: symmetrisation comparison", "",
-             f"- git revision: `{git_revision()}`",
-             f"- overrides: {overrides or 'none'}",
-             "- wall time per variant [s]: " + ", ".join(f"{v} {walls[v]:.1f}" for v in variants),
-             "", "| check | " + " | ".join(variants) + " |",
-             "|---|" + "---|" * len(variants)]
-    for check, values in wide.iterrows():
-        lines.append(f"| {check} | " + " | ".join(f"{x:.5g}" for x in values) + " |")
-    lines += ["", "![comparison](comparison.png)", ""]
-    (out / "comparison.md").write_text("\n".join(lines))
-    _figure(wide, variants, out / "comparison.png", scene_name)
-    return out
+    rows, walls, verdicts = [], {}, []
+    with RunFolder(out, {"scene": scene.NAME, "case": "compare-symmetrisation"},
+                   "clear" if overwrite else "refuse") as folder:
+        for variant in variants:
+            log(f"[spf compare] {scene_name} with {variant} symmetrisation ...")
+            folder.log(f"{scene_name} with {variant} symmetrisation")
+            _, checks, summary = run_scene(scene, {**overrides, "symmetrisation": variant},
+                                           out / variant, case=variant, write_snapshots=False)
+            walls[variant] = summary["wall_s"]
+            verdicts.append(summary["passed"])
+            for c in checks:
+                rows.append({"variant": variant, **c.row()})
+        table = pd.DataFrame(rows)
+        write_atomic(out / "comparison.csv", table.to_csv(index=False))
+        wide = table.pivot_table(index="check", columns="variant", values="measured",
+                                 aggfunc="first", sort=False)[variants]
+        passed = all(v is not False for v in verdicts)
+        lines = [f"# {scene_name}: symmetrisation comparison", "",
+                 f"- git revision: `{git_revision()}`",
+                 f"- overrides: {overrides or 'none'}",
+                 "- wall time per variant [s]: " + ", ".join(f"{v} {walls[v]:.1f}"
+                                                            for v in variants),
+                 f"- verdict: {'every judged check passed' if passed else 'some checks FAILED'}"
+                 " (per variant: " + ", ".join(
+                     f"{v} {dict(zip((True, False, None), ('PASS', 'FAIL', 'INFO')))[s]}"
+                     for v, s in zip(variants, verdicts)) + ")",
+                 "", "| check | " + " | ".join(variants) + " |",
+                 "|---|" + "---|" * len(variants)]
+        for check, values in wide.iterrows():
+            lines.append(f"| {check} | " + " | ".join(f"{x:.5g}" for x in values) + " |")
+        lines += ["", "![comparison](comparison.png)", ""]
+        write_atomic(out / "comparison.md", "\n".join(lines))
+        _figure(wide, variants, out / "comparison.png", scene_name)
+    return out, passed
 
 
 def _figure(wide, variants, path, scene_name):
@@ -71,5 +96,5 @@ def _figure(wide, variants, path, scene_name):
     ax.legend(fontsize=8)
     fig.text(0.01, 0.005, f"spf {git_revision()}", fontsize=7, color="0.35")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)

@@ -10,15 +10,17 @@ from typing import Any, Protocol, runtime_checkable
 REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
             "metrics")
 OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
-            "tier_figure", "case_is_judged", "discussion", "claims")
+            "tier_figure", "case_is_judged", "discussion", "claims", "parameter_problems", "cost",
+            "box", "ic_defaults")
 
 
 @runtime_checkable
 class Scene(Protocol):
     NAME: str
     DESCRIPTION: str
-    # A frozen dataclass: defaults live there and only there; it carries t_end and
-    # output_times; an unknown key is a TypeError.
+    # A frozen dataclass: defaults live there and only there, every field declared with
+    # comparisons.common.parameters.parameter (meaning, units, valid range); it carries t_end
+    # and output_times; an unknown key is a TypeError.
     Params: type
 
     def initial_conditions(self, p) -> tuple:
@@ -46,6 +48,12 @@ OptionalHooks = {
     "case_is_judged": "case_is_judged(overrides) -> bool: False for extra realisations",
     "discussion": "discussion(summaries, rows) -> str: report prose filled from the data",
     "claims": "claims(summaries, rows) -> [harness.claims.Claim]: the report's first page",
+    "parameter_problems": "parameter_problems(p) -> [str]: constraints between parameters, "
+                          "one line each (e.g. resolution a multiple of the glass tile)",
+    "cost": "cost(p) -> comparisons.common.cost.Cost: particles and expected steps",
+    "box": "box(p) -> spf.particles.Box: the box an initial-condition file must have",
+    "ic_defaults": "ic_defaults(p) -> {attribute: value}: fields an initial-condition file "
+                   "may omit (the run's log says when one was taken)",
 }
 
 

@@ -1,38 +1,54 @@
-"""Run one scene: resolve its parameters, build or load initial conditions, integrate with the
-physics it declares, write snapshots, params.json and metrics.json.
+"""Run one scene: resolve and validate its parameters, check its cost and its initial-condition
+file, claim its output folder, build or load the initial conditions, integrate with the physics
+it declares, write snapshots, params.json, metrics.json and figures (each through a temporary
+name) and run.log.
 
-The scene contract (STYLE.md): a module with NAME, DESCRIPTION, a frozen ``Params`` dataclass
-(defaults live there and only there; it carries ``t_end`` and ``output_times``),
-``initial_conditions(p) -> (particles, box, units)``, ``physics(p) -> [spec, ...]``,
-``reference(p, t)``, ``metrics(result, p) -> [Check, ...]`` and optionally
-``figure(result, p, out_dir) -> path``, ``run_options(p) -> dict`` (extra keyword arguments of
-spf.integrator.run, e.g. dt_max) and ``TIERS = {"quick": {case: overrides}, ...}``.
+The scene contract (harness/contract.py): a module with NAME, DESCRIPTION, a frozen ``Params``
+dataclass (defaults live there and only there, declared with common.parameters.parameter; it
+carries ``t_end`` and ``output_times``), ``initial_conditions(p) -> (particles, box, units)``,
+``physics(p) -> [spec, ...]``, ``reference(p, t)``, ``metrics(result, p) -> [Check, ...]`` and
+optional hooks: ``figure``, ``run_options``, ``TIERS``, ``parameter_problems(p) -> [str]``
+(constraints between parameters), ``cost(p) -> common.cost.Cost``, ``box(p) -> Box`` (the box an
+initial-condition file must have) and ``ic_defaults(p) -> {attribute: value}`` (fields such a
+file may omit).
+
+Everything that can be known to be wrong is found before any work and raised as SceneError
+(an InputError: exit code 2), every problem one line.
 """
 
 import dataclasses
+import math
 import platform
+import sys
+import tempfile
 import time
 import typing
 from pathlib import Path
 
 import spf
+from spf.errors import InputError
 from spf.integrator import run
 from spf.physics import Hydro
-from spf.snapshot import git_revision, read_snapshot, write_snapshot
+from spf.snapshot import git_revision, read_initial_conditions, write_snapshot
 
 from ..common import checks as checks_module
+from ..common import cost as cost_module
+from ..common import parameters
 from ..common.jsonio import write_json
 from .provenance import provenance
+from . import progress as progress_module
+from .outputs import RunFolder, move_into, output_path_problem
 
 
-class SceneError(Exception):
+class SceneError(InputError):
     """A user error in naming a scene or its parameters (the CLI exits with code 2)."""
 
 
 def resolve_params(scene, overrides=None):
-    """Params from defaults plus overrides; string values are parsed by the field's type.
-
-    An unknown key raises SceneError naming it and listing the valid ones.
+    """Params from defaults plus overrides, validated; string values are parsed by the field's
+    type. Raises SceneError listing every problem: unknown keys (with the valid ones), values of
+    the wrong type or out of their range (from the fields' metadata), the scene's own
+    constraints (``parameter_problems``), times that are not finite, output times beyond t_end.
     """
     overrides = dict(overrides or {})
     fields = {f.name: f for f in dataclasses.fields(scene.Params)}
@@ -41,15 +57,42 @@ def resolve_params(scene, overrides=None):
     if unknown:
         raise SceneError(f"scene {scene.NAME!r} has no parameter {', '.join(map(repr, unknown))}; "
                          f"valid parameters: {', '.join(fields)}")
-    parsed = {}
+    parsed, lines = {}, []
     for key, value in overrides.items():
-        parsed[key] = _parse(key, value, hints.get(key, str)) if isinstance(value, str) else value
+        try:
+            parsed[key] = (_parse(key, value, hints.get(key, str)) if isinstance(value, str)
+                           else value)
+        except SceneError as error:
+            lines += error.problems
+    values = {name: parameters.default_of(f) for name, f in fields.items()} | parsed
+    lines += parameters.problems(scene.Params, values, scene.NAME)
+    if lines:
+        raise SceneError(lines)
     try:
         p = scene.Params(**parsed)
+        lines = [f"{scene.NAME}: {line}" for line in
+                 (scene.parameter_problems(p) if hasattr(scene, "parameter_problems") else [])]
+        lines += _time_problems(scene, p)
+        if lines:
+            raise SceneError(lines)
         scene.physics(p)  # builds and validates the physics specs (e.g. the symmetrisation name)
+    except SceneError:
+        raise
     except (TypeError, ValueError) as error:
         raise SceneError(f"scene {scene.NAME!r}: {error}") from None
     return p
+
+
+def _time_problems(scene, p):
+    t_end = getattr(p, "t_end", 0.0)
+    if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end >= 0.0):
+        return [f"{scene.NAME}: t_end = {t_end!r} (from the parameters) must be finite and "
+                ">= 0"]
+    late = [t for t in getattr(p, "output_times", ()) if t > t_end]
+    if late:
+        return [f"{scene.NAME}: output_times {late} lie beyond t_end = {t_end:g}; valid: "
+                f"0 <= t <= {t_end:g}"]
+    return []
 
 
 def _parse(key, text, kind):
@@ -94,25 +137,97 @@ def code_info(specs, scene=None):
     return info
 
 
+def estimate_cost(scene, p, n_particles=None):
+    """The scene's Cost for these parameters (None if the scene states none); n_particles
+    replaces its particle count (a run from an initial-condition file)."""
+    if not hasattr(scene, "cost"):
+        return None
+    estimate = scene.cost(p)
+    if n_particles is not None:
+        estimate = dataclasses.replace(estimate, particles=int(n_particles))
+    return estimate
+
+
+def load_initial_conditions(scene, p, ic):
+    """(particles, box, units, notes) from a checked initial-condition file: every problem of
+    the file, and a box other than the scene's, is a SceneError naming the file."""
+    defaults = scene.ic_defaults(p) if hasattr(scene, "ic_defaults") else None
+    try:
+        particles, box, _, info = read_initial_conditions(ic, defaults)
+    except InputError as error:
+        raise SceneError(error.problems) from None
+    if hasattr(scene, "box"):
+        expected = scene.box(p)
+        if (box.periodic, box.size) != (expected.periodic, expected.size):
+            raise SceneError(f"{ic}: its box ({_box_text(box)}) is not scene {scene.NAME!r}'s "
+                             f"({_box_text(expected)}), whose checks assume that geometry")
+    return particles, box, info["units"], info["notes"]
+
+
+def _box_text(box):
+    return f"periodic {box.size}" if box.periodic else "open"
+
+
 def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case="",
-              write_snapshots=True):
-    """Run a scene and return (result, checks, summary); write outputs when out_dir is given."""
+              write_snapshots=True, *, existing="clear", force=True):
+    """Run a scene and return (result, checks, summary); write outputs when out_dir is given.
+
+    existing: what to do with an output folder that holds a previous run's files: "refuse"
+    (the command line's default), "clear" (replace them: --overwrite, and spf verify rerunning a
+    case) or "resume". force: False refuses a run whose estimated cost exceeds the limits of
+    comparisons.common.cost (the command line's default without --force).
+    progress: None reports when stderr is not a terminal (a tqdm bar when it is), False is
+    quiet on stderr, True shows the bar; run.log gets the records in every case.
+    """
     p = resolve_params(scene, overrides)
-    start = time.perf_counter()
+    out = Path(out_dir) if out_dir is not None else None
+    if out is not None and (problem := output_path_problem(out)):
+        raise SceneError(problem)
+    loaded, notes = None, []  # notes: (line, also on stderr)
     if ic is not None:
-        particles, box, _, info = read_snapshot(ic)
-        units = info["units"]
+        loaded = load_initial_conditions(scene, p, ic)
+        notes += [(note, True) for note in loaded[3]]
+    estimate = estimate_cost(scene, p, loaded[0].n if loaded is not None else None)
+    if estimate is not None and not force:
+        refusals = cost_module.refusals(estimate, scene.NAME)
+        if refusals:
+            raise SceneError(refusals)
+    label = f"{scene.NAME} {case}".strip()
+    if estimate is not None:  # for the log only; the notes of the file go to stderr too
+        notes.append((f"{label}: {cost_module.summary(estimate)}", False))
+    if out is None:
+        return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots)
+    with RunFolder(out, {"scene": scene.NAME, "case": case}, existing) as folder:
+        progress_module.push_log(folder.log)
+        try:
+            return _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots)
+        except BaseException as error:
+            kind = "stopped" if isinstance(error, KeyboardInterrupt) else "failed"
+            folder.log(f"{label}: run {kind}: {type(error).__name__}: {error}")
+            raise
+        finally:
+            progress_module.pop_log(folder.log)
+
+
+def _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots):
+    start = time.perf_counter()
+    label = f"{scene.NAME} {case}".strip()
+    if progress is not False:
+        progress_module.compile_notice()
+    for note, loud in notes:
+        progress_module.log(note, sys.stderr if loud and progress is not False else None)
+    if loaded is not None:
+        particles, box, units, _ = loaded
     else:
         particles, box, units = scene.initial_conditions(p)
     specs = scene.physics(p)
     info = code_info(specs, scene)
-    parameters = params_dict(p)
-    out = Path(out_dir) if out_dir is not None else None
+    parameters_used = params_dict(p)
+    out = folder.path if folder is not None else None
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
         write_json(out / "params.json",
-                   {"scene": scene.NAME, "case": case, "parameters": parameters, "code": info,
-                    "metrics_version": getattr(scene, "METRICS_VERSION", 0),
+                   {"scene": scene.NAME, "case": case, "parameters": parameters_used,
+                    "code": info, "metrics_version": getattr(scene, "METRICS_VERSION", 0),
                     "initial_conditions": str(ic) if ic else "generated"})
     counter = [0]
 
@@ -120,26 +235,35 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         if out is None or not write_snapshots:
             return
         write_snapshot(out / f"snapshot_{counter[0]:04d}.hdf5", state.particles, state.box,
-                       state.time, units=units, parameters=parameters, code=info)
+                       state.time, units=units, parameters=parameters_used, code=info)
         counter[0] += 1
 
     options = scene.run_options(p) if hasattr(scene, "run_options") else {}
+    reporter = progress_module.ProgressReporter(label, p.t_end, show=progress)
     result = run(particles, box, specs, p.t_end, output_times=getattr(p, "output_times", ()),
-                 on_output=on_output, progress=progress, description=f"{scene.NAME} {case}".strip(),
-                 **options)
+                 on_output=on_output, progress=reporter, description=label, **options)
+    reporter.finish(result.time, result.steps)
     wall = time.perf_counter() - start
     checks = [dataclasses.replace(c, case=case) for c in scene.metrics(result, p)]
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
                "wall_s": wall, "steps": result.steps, "n_particles": result.particles.n,
                "neighbour_pairs": result.neighbour_pairs, "git_revision": info["git_revision"],
                "revision": info["revision"], "clean": info["clean"],
-               "code_hash": info["code_hash"], "parameters": parameters,
+               "code_hash": info["code_hash"], "parameters": parameters_used,
                "judged_checks": sum(c.judged for c in checks),
                "passed": checks_module.all_passed(checks)}
     if out is not None:
         if hasattr(scene, "figure"):
-            figure = scene.figure(result, p, out)
-            if figure is not None:
-                summary["figure"] = str(Path(figure).name)
+            # The figure is drawn in a staging folder and renamed into place, so a kill
+            # leaves the previous complete figure or none.
+            with tempfile.TemporaryDirectory(dir=out, prefix=".figure-") as staging:
+                figure = scene.figure(result, p, Path(staging))
+                if figure is not None:
+                    summary["figure"] = str(Path(figure).name)
+                move_into(staging, out)
         write_json(out / "metrics.json", summary)
+        status = {True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]]
+        progress_module.log(f"{label}: {status}, {result.steps} steps, {wall:.1f} s")
     return result, checks, summary
+
+
