@@ -250,8 +250,9 @@ class _Reader:
                 return np.full(n, mass)
         if field.attribute in self.defaults:
             value = self.defaults[field.attribute]
+            shown = f"{value:.6g}" if isinstance(value, (int, float)) else repr(value)
             self.notes.append(f"{self.path}: {gname} has no {field.dataset}; the scene's "
-                              f"default {field.attribute} = {value!r} was taken")
+                              f"default {field.attribute} = {shown} was taken")
             return np.broadcast_to(np.asarray(value, dtype=np.float64),
                                    (n, 3) if field.components == 3 else (n,)).copy()
         if field.required:
