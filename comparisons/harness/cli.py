@@ -29,6 +29,15 @@ EXIT_CODES = """exit codes:
 Messages are one line each; --debug adds the traceback."""
 
 
+class _Formatter(argparse.HelpFormatter):
+    """Descriptions wrapped as usual; the exit-code table kept as written."""
+
+    def _fill_text(self, text, width, indent):
+        if text.startswith("exit codes:"):
+            return text
+        return super()._fill_text(text, width, indent)
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (argparse prints the usage block too)."""
 
@@ -162,7 +171,7 @@ def _common(parser):
 
 def build_parser():
     parser = _Parser(
-        prog="spf", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_CODES,
+        prog="spf", formatter_class=_Formatter, epilog=EXIT_CODES,
         description="spf: cross-code verification of smoothed particle hydrodynamics. "
                     "A hydra-style SPH engine checked against analytic solutions and the "
                     "cold-clump drag tests of Tittley, Pearce & Couchman 2001.")
@@ -170,7 +179,7 @@ def build_parser():
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def command(name, **kwargs):
-        p = sub.add_parser(name, formatter_class=argparse.RawDescriptionHelpFormatter,
+        p = sub.add_parser(name, formatter_class=_Formatter,
                            epilog=EXIT_CODES, **kwargs)
         _common(p)
         return p
