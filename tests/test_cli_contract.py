@@ -351,14 +351,17 @@ def test_outputs_are_world_readable_and_no_temporary_files_remain(tmp_path, caps
 @pytest.mark.parametrize("flag", ["--resume", "--stored-only"])
 def test_corrupt_stored_metrics_exit_2_naming_the_file(tmp_path, capsys, flag):
     from comparisons.common.jsonio import write_json
+    from comparisons.harness.provenance import code_hash
 
     scene = get_scene("glass")
-    case = tmp_path / "report" / "glass" / "default"
+    report = tmp_path / "report"
+    case = report / "glass" / "default"
     write_json(case / "params.json", {"parameters": runner.params_dict(
-        runner.resolve_params(scene))})
+        runner.resolve_params(scene)), "code": {"code_hash": code_hash(scene.__name__)}})
     (case / "metrics.json").write_text('{"checks": [')  # a write cut short
-    code, _, err = run_cli(["verify", "--only", "glass", "--out", str(tmp_path / "report"),
-                            flag], capsys)
+    where = (["--out", str(report)] if flag == "--resume"
+             else ["--from", str(report), "--out", str(tmp_path / "rebuilt")])
+    code, _, err = run_cli(["verify", "--only", "glass", flag, *where], capsys)
     assert_one_line_errors(err, code, match=str(case / "metrics.json"))
 
 

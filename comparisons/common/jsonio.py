@@ -56,17 +56,3 @@ def write_atomic(path, text):
 def write_json(path, value):
     return write_atomic(path, dumps(value) + "\n")
 
-
-def read_json(path):
-    """The JSON value in ``path``; a file that is not valid JSON is an InputError naming it
-    (a stored result spf did not finish writing, or one edited by hand)."""
-    from spf.errors import InputError
-
-    path = Path(path)
-    try:
-        return json.loads(path.read_text())
-    except ValueError as error:
-        raise InputError(f"{path} is not valid JSON ({error}); delete it (or its run's folder) "
-                         "to run that case again") from None
-    except OSError as error:
-        raise InputError(f"{path} cannot be read: {error.strerror or error}") from None

@@ -6,7 +6,6 @@ No traceback unless ``--debug``; every message is one line naming what is wrong.
 """
 
 import argparse
-import dataclasses
 import os
 import sys
 import traceback

@@ -23,6 +23,7 @@ is no peer, and the L1 rows are measured values only.
 """
 
 import functools
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
