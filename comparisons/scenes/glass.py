@@ -73,7 +73,7 @@ def parameter_problems(p):
 
 def cost(p):
     """Courant steps at v_sig = 2c with h from n_sph at the mean density (measured at the
-    default: 320 steps, estimated 277)."""
+    default: 320 steps, estimated 276)."""
     n = particle_count(p)
     return Cost(n, courant_steps(p.t_end, smoothing_length(n, p.n_sph), 2.0 * p.sound_speed))
 

@@ -120,7 +120,7 @@ def parameter_problems(p):
 def cost(p):
     """Particles: res^3/4 on the left, 1/8 of that on the right. Steps: Courant on the left
     state's h with v_sig = 2 c_L + u* (the star-state speed; measured 67 and 122 steps at
-    resolutions 32 and 64, estimated 65 and 129)."""
+    resolutions 32 and 64, estimated 63 and 126)."""
     c_left = math.sqrt(GAMMA * LEFT[2] / LEFT[0])
     _, u_star = riemann.star_state(*LEFT, *RIGHT, GAMMA)
     h = smoothing_length(LEFT[0] * p.resolution ** 3, p.n_sph)
