@@ -55,3 +55,4 @@ def write_atomic(path, text):
 
 def write_json(path, value):
     return write_atomic(path, dumps(value) + "\n")
+
