@@ -12,7 +12,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from spf.errors import InputError
@@ -20,7 +20,7 @@ from spf.particles import Box, Particles
 from spf.snapshot import read_initial_conditions, write_snapshot
 from spf.snapshot_reader import snapshot_problems
 
-SETTINGS = settings(max_examples=80, deadline=None,
+SETTINGS = settings(max_examples=80, deadline=None, derandomize=True,  # CI sees the same examples
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 FLOAT_FIELDS = ("position", "velocity", "mass", "internal_energy", "smoothing_length",
@@ -212,6 +212,8 @@ FILE_DEFECTS = {
        n_dm=st.integers(0, 3), seed=st.integers(0, 1000))
 def test_the_reader_refuses_every_defective_file_cleanly_and_reads_the_rest(defect, n_gas,
                                                                          n_dm, seed):
+    # one gas particle and no dark matter leave no second id to duplicate
+    assume(not (defect == "duplicate id" and n_gas == 1 and n_dm == 0))
     action, valid = FILE_DEFECTS[defect]
     if valid is None:
         valid = n_dm > 0
