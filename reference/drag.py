@@ -20,22 +20,25 @@ What the paper leaves unsaid, and what we chose:
   484.6 and 1532.6 km/s). A = 0.59 is our choice (the mean particle mass in m_u, the same as mu).
 - v_rms ("the mean thermal velocity", eq. A3) is taken as sqrt(3 k T / (mu m_u)).
 - Only A / a0^2 enters eta. So "a0 is 10x too large" and "A is 100x too small" cannot be told
-  apart. We expose both and change a0, because the erratum in DESIGN.md is stated in terms of a0.
+  apart. We expose both and vary a0, because the paper states its choice in terms of a0.
 
-The a0 erratum. The appendix prints "an intermediate value of a0 = 1e-9 cm" (``A0_PRINTED``). With
-it, eta = 6.8 g/cm/s at 1e7 K, and the set-5 arithmetic drag of 1.0e36 dyne at Mach 1
-(sec. 5.1.4) needs R_eff = 0.60 Mpc, or 8.8 h_ij. Eq. 4 (2.4 +- 0.2 at Mach 1) and Table 1
-(0.19 +- 0.01 Mpc) say otherwise. It would also give Re ~ 10^3, but the appendix says "Re is
-generally small (~1) for the systems we are considering". With a0 = 1.0e-10 cm
-(``A0_SELF_CONSISTENT``, the default) eta = 676 g/cm/s at 1e7 K. The same drag then gives
-R_eff = 0.168 Mpc = 2.45-2.48 h_ij and Re = 7.4. That agrees with eq. 4, with Table 1 to 2 sigma,
-and with "Re ~ 1". a0 = 1.1e-10 cm would reproduce Table 1's 0.19 Mpc exactly. We keep the round
-value.
+Which a0 (docs/design.md, "Drag law"). The default is the printed "intermediate value of
+a0 = 1e-9 cm" (``A0_PRINTED``), with set 5 run in the 1e8 K medium ("the speed of sound in the
+hot medium", 1529 km/s). eta is then 6.76 g/cm/s at 1e7 K. Evidence for it, all from the paper's
+own numbers: set 5's arithmetic drag of 1.0e36 dyne at 1529 km/s inverts to R_eff = 0.163 Mpc =
+2.40 h_ij (Table 1's h_ij = 68 kpc), eq. 4 exactly; Table 1's x1 radii give stopping times M V/F
+of 1.9-4.7 Gyr, so a clump crosses much of the 2 Mpc box, which is why the paper sized the box
+"so the cold clump ... would move across the box only once without encountering its own wake".
+Against it: the appendix says "The Reynolds number is generally small (~1)", while the printed
+a0 gives Re = 380-1300 at Table 1's radii; and the paper's "F ~ rho_hot^(1/3)" (sec. 5.1.3), which
+assumes a constant C_D, follows from its own Table 2 through eq. 1 only with the alternative.
 
-This reading is not unique. Set 5's medium is not stated: "the speed of sound in the hot medium".
-If set 5 ran in the 1e8 K gas (1529 km/s), the printed a0 gives R_eff = 0.163 Mpc, also in line
-with eq. 4. Against that reading, it gives Re ~ 400-1300 at Table 1's radii, not "~1". The
-self-consistent a0 gives 4-13. Both readings are tested.
+The alternative reading, a0 = 1e-10 cm (``A0_ALTERNATIVE``), a parameter here and one labelled
+section of the report, never a verdict: eta = 676 g/cm/s at 1e7 K and Re = 4-13 ("~1"), and set 5
+read as 484 km/s in 1e7 K gas inverts to 0.168 Mpc = 2.48 h_ij, also in line with eq. 4. Against
+it: Table 1's Mach-1/3 radius then means a clump that stops within 0.14 Gyr (about 70 kpc, one
+h_ij, of travel) and feels 16x the ram pressure on a 2 h_ij sphere, and the same set-5 drag read
+in the 1e8 K medium would need R_eff = 0.33 h_ij.
 
 The last branch of eq. A2 is printed "0.2, Re <= 2e5". That overlaps the other two branches, so
 ">=" is meant, and that is what is implemented. Eq. A2 is not continuous: at Re = 1e4 the first
@@ -67,8 +70,8 @@ GIGAYEAR = 1.0e9 * 365.25 * 86400.0  # s; Julian year (IAU)
 ADIABATIC_INDEX = 5.0 / 3.0  # TPC01 eq. 3, "ideal monatomic gas"
 MEAN_MOLECULAR_WEIGHT = 0.59  # not printed; reproduces TPC01's 484 / 1529 km/s to 0.25%
 MEAN_ATOMIC_MASS_NUMBER = 0.59  # A-bar of eq. A4; not printed; our choice, equal to mu
-A0_PRINTED = 1.0e-9  # cm; TPC01 appendix, "an intermediate value of a0 = 1e-9 cm"
-A0_SELF_CONSISTENT = 1.0e-10  # cm; the erratum (module docstring, DESIGN.md); the default
+A0_PRINTED = 1.0e-9  # cm; TPC01 appendix, "an intermediate value of a0 = 1e-9 cm"; the default
+A0_ALTERNATIVE = 1.0e-10  # cm; the alternative reading (module docstring), not the default
 
 # Eq. A2 branch boundaries.
 REYNOLDS_FIRST_BRANCH_END = 1.0e4
@@ -98,11 +101,11 @@ def thermal_velocity_rms(temperature, *, mean_molecular_weight=MEAN_MOLECULAR_WE
 
 
 def mean_free_path(density, *, mean_atomic_mass_number=MEAN_ATOMIC_MASS_NUMBER,
-                   particle_diameter=A0_SELF_CONSISTENT, atomic_mass_unit=ATOMIC_MASS_UNIT):
+                   particle_diameter=A0_PRINTED, atomic_mass_unit=ATOMIC_MASS_UNIT):
     """Mean free path lambda = A m_u / (rho pi a0^2) [cm]; TPC01 eq. A4 (after Lang 1980).
 
-    ``particle_diameter`` is the paper's a0. Its default is ``A0_SELF_CONSISTENT``; the module
-    docstring explains why that is not the printed value.
+    ``particle_diameter`` is the paper's a0. Its default is the printed ``A0_PRINTED``; the
+    module docstring gives the evidence for it and for the alternative ``A0_ALTERNATIVE``.
     """
     density = np.asarray(density, dtype=float)
     return (mean_atomic_mass_number * atomic_mass_unit
@@ -111,12 +114,12 @@ def mean_free_path(density, *, mean_atomic_mass_number=MEAN_ATOMIC_MASS_NUMBER,
 
 def dynamic_viscosity(density, temperature, *, mean_molecular_weight=MEAN_MOLECULAR_WEIGHT,
                       mean_atomic_mass_number=MEAN_ATOMIC_MASS_NUMBER,
-                      particle_diameter=A0_SELF_CONSISTENT,
+                      particle_diameter=A0_PRINTED,
                       boltzmann_constant=BOLTZMANN_CONSTANT, atomic_mass_unit=ATOMIC_MASS_UNIT):
     """Dynamic viscosity eta = rho v_rms lambda / 3 [g cm^-1 s^-1]; TPC01 eq. A3 with eq. A4.
 
     rho cancels: eta = A m_u v_rms / (3 pi a0^2), which scales as T^(1/2) ("Note that
-    eta ~ T^(1/2)", appendix). With the defaults it is 676 g/cm/s at 1e7 K.
+    eta ~ T^(1/2)", appendix). With the defaults (printed a0) it is 6.76 g/cm/s at 1e7 K.
     """
     velocity = thermal_velocity_rms(temperature, mean_molecular_weight=mean_molecular_weight,
                                     boltzmann_constant=boltzmann_constant,

@@ -44,6 +44,22 @@ class TableRow:
     note: str = ""
 
     @property
+    def r_eff_mpc_read(self) -> tuple[float, float]:
+        """(R_eff, 1-sigma error) [Mpc] as every check reads it: Table 1 as printed, Table 2 with
+        the error its ratio columns imply (``TABLE2_R_EFF_ERROR_READ``) for the printed +- 0.1."""
+        if self.table == 2:
+            return self.r_eff_mpc[0], TABLE2_R_EFF_ERROR_READ
+        return self.r_eff_mpc
+
+    @property
+    def r_eff_error_note(self) -> str:
+        """How the R_eff error was read, for the reference column of a check."""
+        if self.table == 2:
+            return (f"R_eff error read as +- {TABLE2_R_EFF_ERROR_READ:g} Mpc (printed +- "
+                    f"{self.r_eff_mpc[1]:g}; its R_eff/h columns imply ~0.01)")
+        return "R_eff error as printed"
+
+    @property
     def mach(self) -> float:
         numerator, _, denominator = self.mach_label.partition("/")
         return float(numerator) / float(denominator or 1)
@@ -62,9 +78,13 @@ def _value(name, value, error, units, citation, note=""):
 # --- Tables 1 and 2 ---------------------------------------------------------------------------
 _T1 = "Table 1 (sec. 5.1.2), set 2: number density varied at fixed mass density"
 _T2 = "Table 2 (sec. 5.1.3), set 3: mass density varied at fixed particle mass"
-_T2_NOTE = ("R_eff error printed '+- 0.1' in every row. This is probably '+- 0.01' lost in print "
-            "or OCR: the ratio columns' errors (1-5%) imply about 0.005-0.01 Mpc, and "
-            "'0.12 +- 0.1' would be an 80% error. Kept as printed.")
+_T2_NOTE = ("R_eff error printed '+- 0.1' in every row. Its own ratio columns (R_eff/h_clump, "
+            "R_eff/h_hot, R_eff/h_ij, errors of 1-7%) imply 0.004-0.014 Mpc, and '0.12 +- 0.1' "
+            "would be an 80% error: '+- 0.01' lost in print or OCR. Kept as printed here; "
+            "judged everywhere with TABLE2_R_EFF_ERROR_READ = 0.01 Mpc (TableRow.r_eff_mpc_read).")
+# The one convention for Table 2's R_eff errors, used by every row and fit that judges against
+# them: +- 0.01 Mpc, the error its R_eff/h columns imply (see _T2_NOTE and the tests).
+TABLE2_R_EFF_ERROR_READ = 0.01  # Mpc
 
 TABLE_1 = (
     TableRow(1, "1/3", 1, (0.26, 0.01), (7.1, 0.3), (2.6, 0.1), (3.8, 0.1), _T1),
@@ -181,8 +201,9 @@ SET4_VOLUME_SIZE = _value("set4_volume_size", 30.0, None, "Mpc", "sec. 4, set 4"
 # --- Set 5: symmetrisation (sec. 5.1.4) --------------------------------------------------------
 _S5 = "sec. 5.1.4, set 5: constant-velocity Mach 1 clump"
 _S5_NOTE = ("'the speed of sound in the hot medium'. Which medium (1e7 or 1e8 K) is not stated. "
-            "DESIGN.md assumes 1e7 K (484 km/s). This matters: the a0 erratum rests on it (see "
-            "reference/drag.py).")
+            "docs/design.md reads it as the 1e8 K medium (1529 km/s), where the printed a0 turns "
+            "1.0e36 dyne into eq. 4's 2.4 h_ij; the alternative reading (a0 = 1e-10 cm) needs "
+            "1e7 K (see reference/drag.py).")
 SET5_DRAG_KERNEL = _value("set5_drag_kernel", 1.4e36, None, "dyne", _S5, _S5_NOTE)
 SET5_DRAG_ARITHMETIC = _value("set5_drag_arithmetic", 1.0e36, None, "dyne", _S5, _S5_NOTE)
 SET5_DRAG_HARMONIC = _value("set5_drag_harmonic", 0.6e36, None, "dyne", _S5, _S5_NOTE)
@@ -195,9 +216,10 @@ SET5_EXPECTED_RATIO_KERNEL_TO_HARMONIC = _value(
     "set5_expected_ratio_kernel_to_harmonic", 4.0, None, "", "sec. 5.1.4",
     "'since the drag should scale with R_eff^2, kernel averaging should produce four times as "
     "much drag'. It squares 'almost twice'. With h_hot/h_clump = 2.7 the h_ij ratio is 1.85, "
-    "whose square is 3.4. F ~ R^2 does not hold at Re ~ 7 either, where eq. 1 with A2 goes as "
-    "about R^1.2. With a0 = 1e-10 cm at 1e7 K, the three set-5 drags invert to R_eff = 0.221, "
-    "0.168 and 0.110 Mpc, a kernel/harmonic radius ratio of 2.0.")
+    "whose square is 3.4. Eq. 1 with A2 is not F ~ R^2 either: with the printed a0 at 1529 km/s "
+    "in 1e8 K gas it goes as R^1.7, and the three set-5 drags invert to R_eff = 0.199, 0.163 "
+    "and 0.121 Mpc, a kernel/harmonic radius ratio of 1.64 (alternative a0 = 1e-10 cm at "
+    "1e7 K: R^1.2, and 0.221, 0.168, 0.110 Mpc, ratio 2.0).")
 H_HOT_OVER_H_CLUMP = _value("h_hot_over_h_clump", 2.7, None, "", "sec. 5.1.4")
 
 # --- Set 6: compact vs extended clump (sec. 5.2.2) ---------------------------------------------
@@ -261,5 +283,6 @@ R_EFF_NUMBER_DENSITY_EXPONENT = _value("r_eff_number_density_exponent", -1.0 / 3
 
 # --- Drag law (appendix) -------------------------------------------------------------------------
 A0_PRINTED = _value("a0_printed", 1e-9, None, "cm", "appendix, after eq. A4",
-                    "see reference/drag.py: not consistent with the paper's own drags")
+                    "the primary reading (docs/design.md); reference/drag.py gives the evidence "
+                    "for it and for the alternative a0 = 1e-10 cm")
 A0_RANGE = (5e-11, 1e-8)  # cm; appendix ("5e-11 cm (the Bohr radius) ... to 1e-8 cm")

@@ -192,13 +192,13 @@ def test_density_exponent_is_the_log_log_slope_of_the_drag_law():
     rho = 2e-28 * np.array(factors)
     forces = [drag_law.drag_force(r * drag_law.MEGAPARSEC, 5e7, d, 1e7) for r, d in zip(radii, rho)]
     slope, error = drag_tiers.density_exponent(radii, 0.0 * radii, factors, 500.0, 1e7,
-                                               drag_law.A0_SELF_CONSISTENT)
+                                               drag_law.A0_PRINTED)
     assert np.isclose(slope, np.polyfit(np.log(rho), np.log(forces), 1)[0], rtol=1e-12)
     assert error == 0.0
     _, half = drag_tiers.density_exponent(radii, 0.01 * radii, factors, 500.0, 1e7,
-                                          drag_law.A0_SELF_CONSISTENT)
+                                          drag_law.A0_ALTERNATIVE)
     _, full = drag_tiers.density_exponent(radii, 0.02 * radii, factors, 500.0, 1e7,
-                                          drag_law.A0_SELF_CONSISTENT)
+                                          drag_law.A0_ALTERNATIVE)
     assert half > 0 and np.isclose(full, 2 * half)  # linear propagation
 
 

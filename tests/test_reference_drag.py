@@ -1,7 +1,11 @@
 """Tests of reference/drag.py (Tittley, Pearce & Couchman 2001 eq. 1, A1-A4) and of the paper's
 values in reference/tittley2001.py, including whether the paper's numbers agree with each other.
 
-Expected values carry their citation. "TPC01" is Tittley, Pearce & Couchman 2001, ApJ 561, 69.
+The references are tested against the paper's published values first, under the reading that
+judges the suite (docs/design.md, "Drag law"): the printed a0 = 1e-9 cm, with set 5 in the 1e8 K
+medium. The alternative reading (a0 = 1e-10 cm, set 5 in 1e7 K gas) is tested after, as the
+parameter it is. Expected values carry their citation. "TPC01" is Tittley, Pearce & Couchman
+2001, ApJ 561, 69.
 """
 import itertools
 
@@ -17,13 +21,16 @@ ROUND_OFF_RTOL = 1e-12
 # mu = 0.59 gives 484.6 and 1532.6 km/s with CODATA 2018 constants. The paper's 484 and 1529
 # imply mu ~ 0.5925. 0.3% covers that gap, and the test still pins mu to 0.59 +- 0.004.
 SOUND_SPEED_RTOL = 3e-3
-# DESIGN.md quotes eta "~680 g/cm/s" to two significant figures.
+# eta = A m_u v_rms / (3 pi a0^2) (eq. A3-A4): 6.76 g/cm/s at 1e7 K with the printed a0, 676 with
+# the alternative; 1 % pins both to their stated values (docs/design.md quotes two figures).
 VISCOSITY_RTOL = 0.01
-# DESIGN.md: R_eff = 0.168 +- 0.005 Mpc. 1.0e36 dyne has two significant figures (+-5%), and
-# R_eff ~ F^0.6 here, so that is +-3% in R.
-R_EFF_SELF_CONSISTENT_MPC = (0.168, 0.005)
-# DESIGN.md: "about 0.60 Mpc"; the same +-3% from the two-figure drag.
-R_EFF_PRINTED_MPC = (0.60, 0.02)
+# Set 5's arithmetic drag, 1.0e36 dyne (two figures, +-5%), inverted through eq. 1. R_eff ~ F^0.58
+# at 1529 km/s with the printed a0 (F ~ R^1.7), so +-3% in R: 0.163 +- 0.005 Mpc.
+R_EFF_PRINTED_1E8K_MPC = (0.163, 0.005)
+# The same drag read as 484 km/s in 1e7 K gas: alternative a0, 0.168 +- 0.005 Mpc (F ~ R^1.2 there,
+# so +-4%); printed a0, about 0.60 Mpc.
+R_EFF_ALTERNATIVE_MPC = (0.168, 0.005)
+R_EFF_PRINTED_1E7K_MPC = (0.60, 0.02)
 # Set 5 held the velocity fixed; Table 1 comes from decelerating fits. So agreement is expected
 # only to a few of Table 1's sigma.
 TABLE_AGREEMENT_SIGMA = 3.0
@@ -73,12 +80,19 @@ def _printed(value, half_unit):
     return (value - half_unit, value + half_unit)
 
 
-def _set5_arithmetic_radius(particle_diameter):
-    """Invert TPC01 sec. 5.1.4's arithmetic-averaging drag, 1.0e36 dyne, at Mach 1 (484 km/s,
-    1e7 K, rho = 2e-28; the 1e7 K medium is DESIGN.md's reading)."""
-    return drag.effective_radius(paper.SET5_DRAG_ARITHMETIC.value,
-                                 paper.SOUND_SPEED_LOW.value * KMS, RHO_HOT, T_LOW,
-                                 particle_diameter=particle_diameter)
+def _set5_arithmetic_radius(particle_diameter=drag.A0_PRINTED, temperature=T_HIGH):
+    """Invert TPC01 sec. 5.1.4's arithmetic-averaging drag, 1.0e36 dyne, at Mach 1 ("the speed
+    of sound in the hot medium", rho = 2e-28): in the 1e8 K medium (1529 km/s) by default, the
+    reading of docs/design.md; ``temperature=T_LOW`` is 484 km/s in 1e7 K gas."""
+    speed = {T_HIGH: paper.SOUND_SPEED_HIGH.value, T_LOW: paper.SOUND_SPEED_LOW.value}[temperature]
+    return drag.effective_radius(paper.SET5_DRAG_ARITHMETIC.value, speed * KMS, RHO_HOT,
+                                 temperature, particle_diameter=particle_diameter)
+
+
+def _table1_h_ij_mpc():
+    """h_ij of the set-5 configuration (Mach 1, n x1): Table 1's R_eff over its R_eff/h_ij."""
+    row = paper.table_row(1, "1", 1)
+    return row.r_eff_mpc[0] / row.r_eff_over_h_ij[0]  # 0.068 Mpc
 
 
 # --- Eq. 3 and eqs A3-A4 ----------------------------------------------------------------------
@@ -95,15 +109,17 @@ def test_paper_sound_speeds_scale_as_sqrt_temperature_within_rounding():
     assert low <= np.sqrt(10.0) <= high
 
 
-def test_viscosity_self_consistent_value_and_scalings():
-    eta = drag.dynamic_viscosity(RHO_HOT, T_LOW)
-    assert eta == pytest.approx(680.0, rel=VISCOSITY_RTOL)  # DESIGN.md erratum, ~680 g/cm/s
+def test_viscosity_printed_value_and_scalings():
+    eta = drag.dynamic_viscosity(RHO_HOT, T_LOW)  # the default: the printed a0 = 1e-9 cm
+    assert drag.A0_PRINTED == paper.A0_PRINTED.value == 1e-9  # TPC01 appendix
+    assert eta == pytest.approx(6.76, rel=VISCOSITY_RTOL)  # docs/design.md, printed a0
     # TPC01 appendix: "Note that eta ~ T^(1/2)". And eq. A3 x A4: rho cancels, eta ~ a0^-2.
     assert drag.dynamic_viscosity(RHO_HOT, T_HIGH) / eta == pytest.approx(np.sqrt(10.0),
                                                                          rel=ROUND_OFF_RTOL)
     assert drag.dynamic_viscosity(5 * RHO_HOT, T_LOW) == pytest.approx(eta, rel=ROUND_OFF_RTOL)
-    printed = drag.dynamic_viscosity(RHO_HOT, T_LOW, particle_diameter=drag.A0_PRINTED)
-    assert eta / printed == pytest.approx(100.0, rel=ROUND_OFF_RTOL)
+    alternative = drag.dynamic_viscosity(RHO_HOT, T_LOW, particle_diameter=drag.A0_ALTERNATIVE)
+    assert alternative / eta == pytest.approx(100.0, rel=ROUND_OFF_RTOL)
+    assert alternative == pytest.approx(676.0, rel=VISCOSITY_RTOL)
     # Eq. A3 with the pieces it is built from.
     expected = (RHO_HOT * drag.thermal_velocity_rms(T_LOW) * drag.mean_free_path(RHO_HOT) / 3.0)
     assert eta == pytest.approx(expected, rel=ROUND_OFF_RTOL)
@@ -120,7 +136,7 @@ def test_drag_coefficient_branches_as_the_appendix_gives_them():
     expected = 24 / 100 + 3.63 / 10 - 4.83e-3 * 10 / (1 + 3e-6 * 1000) + 0.49
     assert drag.drag_coefficient(100.0) == pytest.approx(expected, rel=ROUND_OFF_RTOL)
     assert drag.drag_coefficient(5e4) == 0.5  # 1e4 <= Re < 2e5
-    # The erratum: the last branch is Re >= 2e5 (printed "<="), so 2e5 itself is 0.2.
+    # The misprint: the last branch is Re >= 2e5 (printed "<="), so 2e5 itself is 0.2.
     assert drag.drag_coefficient(2e5) == 0.2
     assert drag.drag_coefficient(1e7) == 0.2
     assert drag.drag_coefficient(1e4) == 0.5
@@ -164,72 +180,106 @@ def test_drag_force_stokes_limit_uses_radius_reynolds_number():
     assert drag.drag_force(radius, 0.0, RHO_HOT, T_LOW) == 0.0
 
 
-# --- Eq. 1 inverted: the a0 erratum ---------------------------------------------------------------
-def test_set5_arithmetic_drag_inverts_to_0168_mpc_with_self_consistent_a0():
-    radius = _set5_arithmetic_radius(drag.A0_SELF_CONSISTENT) / MPC
-    value, tolerance = R_EFF_SELF_CONSISTENT_MPC
+# --- Eq. 1 inverted: the printed reading against the paper's published values ------------------
+def test_set5_arithmetic_drag_in_the_1e8K_medium_is_eq4_with_the_printed_a0():
+    # docs/design.md: 1.0e36 dyne at 1529 km/s inverts to 0.163 Mpc = 2.40 h_ij, eq. 4 at Mach 1
+    # (2.4 +- 0.2), and within Table 1's Mach-1 x1 radius (0.19 +- 0.01) to 3 sigma.
+    radius = _set5_arithmetic_radius() / MPC
+    value, tolerance = R_EFF_PRINTED_1E8K_MPC
     assert radius == pytest.approx(value, abs=tolerance)
-    # The appendix says "Re is generally small (~1)". Here Re = 7.4.
-    assert 1.0 < drag.reynolds_number(radius * MPC, 484 * KMS, RHO_HOT, T_LOW) < 20.0
-
-
-def test_set5_arithmetic_drag_inverts_to_060_mpc_with_printed_a0():
-    radius = _set5_arithmetic_radius(drag.A0_PRINTED) / MPC
-    value, tolerance = R_EFF_PRINTED_MPC
-    assert radius == pytest.approx(value, abs=tolerance)
-
-
-def test_only_self_consistent_a0_agrees_with_eq4_and_table1():
-    row = paper.table_row(1, "1", 1)  # Mach 1, n x1: the set-5 arithmetic configuration
-    r_eff, r_eff_error = row.r_eff_mpc
-    h_ij = r_eff / row.r_eff_over_h_ij[0]  # 0.068 Mpc
     eq4, eq4_error = paper.eq4_r_eff_over_h_ij(1.0)
-    good = _set5_arithmetic_radius(drag.A0_SELF_CONSISTENT) / MPC
-    bad = _set5_arithmetic_radius(drag.A0_PRINTED) / MPC
-    assert abs(good / h_ij - eq4) < EQ4_AGREEMENT_SIGMA * eq4_error  # 2.48 vs 2.4 +- 0.2
-    assert abs(bad / h_ij - eq4) > EQ4_DISAGREEMENT_SIGMA * eq4_error  # 8.9 h_ij
-    # Table 1 has 0.19 +- 0.01 Mpc, so 0.168 is 2.2 sigma below it; 0.60 is 41 sigma above.
-    assert abs(good - r_eff) < TABLE_AGREEMENT_SIGMA * r_eff_error
-    assert abs(bad - r_eff) > EQ4_DISAGREEMENT_SIGMA * r_eff_error
+    assert abs(radius / _table1_h_ij_mpc() - eq4) < EQ4_AGREEMENT_SIGMA * eq4_error
+    r_eff, r_eff_error = paper.table_row(1, "1", 1).r_eff_mpc
+    assert abs(radius - r_eff) < TABLE_AGREEMENT_SIGMA * r_eff_error
 
 
-def test_printed_a0_would_also_fit_if_set5_ran_in_the_hot_1e8K_medium():
-    # Not fudged: the erratum is not unique. Set 5's medium is not stated. In the 1e8 K gas
-    # (Mach 1 = 1529 km/s) the printed a0 turns 1.0e36 dyne into 0.163 Mpc, in line with eq. 4.
-    # What tells the readings apart is the appendix's "Re ~ 1" (next test).
-    row = paper.table_row(1, "1", 1)
-    h_ij = row.r_eff_mpc[0] / row.r_eff_over_h_ij[0]
-    radius = drag.effective_radius(paper.SET5_DRAG_ARITHMETIC.value,
-                                   paper.SOUND_SPEED_HIGH.value * KMS, RHO_HOT, T_HIGH,
-                                   particle_diameter=drag.A0_PRINTED) / MPC
-    eq4, eq4_error = paper.eq4_r_eff_over_h_ij(1.0)
-    assert abs(radius / h_ij - eq4) < EQ4_AGREEMENT_SIGMA * eq4_error
+def test_set5_drags_and_their_ratios_follow_eq4_in_order_with_the_printed_a0():
+    # Sec. 5.1.4: kernel > arithmetic > harmonic; in the 1e8 K medium the three drags invert to
+    # 0.199, 0.163, 0.121 Mpc (tittley2001 SET5_EXPECTED_RATIO_KERNEL_TO_HARMONIC's note).
+    radii = [drag.effective_radius(value.value, paper.SOUND_SPEED_HIGH.value * KMS, RHO_HOT,
+                                   T_HIGH) / MPC
+             for value in (paper.SET5_DRAG_KERNEL, paper.SET5_DRAG_ARITHMETIC,
+                           paper.SET5_DRAG_HARMONIC)]
+    assert radii[0] > radii[1] > radii[2]
+    assert radii[0] / radii[2] == pytest.approx(1.64, abs=0.01)
 
 
-def test_drag_grows_slower_than_radius_squared_at_the_set5_point():
-    # Sec. 5.1.4 expects the drag to scale as R_eff^2. At Re ~ 7 eq. A2 is mostly Stokes-like,
-    # so d ln F / d ln R is 1.2 (self-consistent a0, 484 km/s, 1e7 K).
-    radius = _set5_arithmetic_radius(drag.A0_SELF_CONSISTENT)
-    step = 1e-6
-    forces = drag.drag_force(radius * np.exp([-step, step]), 484 * KMS, RHO_HOT, T_LOW)
-    slope = np.log(forces[1] / forces[0]) / (2 * step)
-    assert 1.1 < slope < 1.4
-
-
-def test_reynolds_numbers_are_order_unity_only_with_self_consistent_a0():
-    # Appendix: "The Reynolds number is generally small (~1) for the systems we are considering."
-    # Check this at Table 1's x1 radii and the set-2 velocities (sec. 4).
+def test_table1_radii_mean_stopping_times_that_fit_the_box_with_the_printed_a0():
+    # Sec. 4: the 2 Mpc box was chosen so the clump "would move across the box only once without
+    # encountering its own wake". With the printed a0 Table 1's x1 radii decelerate a clump on
+    # M V / F = 1.9-4.7 Gyr (set 2's speeds, sec. 4): it travels ~1-2 Mpc, so the box matters.
     for label in ("1/3", "1", "2"):
         speed_kms, temperature = paper.SET2_REGIMES[label]
         radius = paper.table_row(1, label, 1).r_eff_mpc[0] * MPC
-        good = drag.reynolds_number(radius, speed_kms * KMS, RHO_HOT, temperature)
-        bad = drag.reynolds_number(radius, speed_kms * KMS, RHO_HOT, temperature,
-                                   particle_diameter=drag.A0_PRINTED)
-        assert 1.0 < good < 20.0  # 3.8-13
-        assert bad > 300.0  # 100x larger: not "~1"
+        force = drag.drag_force(radius, speed_kms * KMS, RHO_HOT, temperature)
+        stopping_gyr = CLUMP_MASS_G * speed_kms * KMS / force / drag.GIGAYEAR
+        assert 1.5 < stopping_gyr < 5.0
 
 
-@pytest.mark.parametrize("particle_diameter", [drag.A0_SELF_CONSISTENT, drag.A0_PRINTED])
+def test_reynolds_numbers_at_table1_radii_are_hundreds_with_the_printed_a0():
+    # Against the printed reading, stated from the paper itself: the appendix says "The Reynolds
+    # number is generally small (~1) for the systems we are considering"; the printed a0 gives
+    # Re = 380-1300 at Table 1's x1 radii and set 2's speeds, the alternative 4-13.
+    for label in ("1/3", "1", "2"):
+        speed_kms, temperature = paper.SET2_REGIMES[label]
+        radius = paper.table_row(1, label, 1).r_eff_mpc[0] * MPC
+        printed = drag.reynolds_number(radius, speed_kms * KMS, RHO_HOT, temperature)
+        alternative = drag.reynolds_number(radius, speed_kms * KMS, RHO_HOT, temperature,
+                                           particle_diameter=drag.A0_ALTERNATIVE)
+        assert printed > 300.0
+        assert 1.0 < alternative < 20.0
+        assert printed / alternative == pytest.approx(100.0, rel=ROUND_OFF_RTOL)
+
+
+# --- The alternative reading (a0 = 1e-10 cm, set 5 in 1e7 K gas): a parameter, not a verdict ----
+def test_alternative_a0_makes_set5_in_1e7K_gas_eq4_as_well():
+    # The reading is not unique from set 5 alone: at 484 km/s in 1e7 K gas the alternative a0
+    # turns 1.0e36 dyne into 0.168 Mpc = 2.48 h_ij (also eq. 4), the printed a0 into 0.60 Mpc.
+    radius = _set5_arithmetic_radius(drag.A0_ALTERNATIVE, T_LOW) / MPC
+    value, tolerance = R_EFF_ALTERNATIVE_MPC
+    assert radius == pytest.approx(value, abs=tolerance)
+    eq4, eq4_error = paper.eq4_r_eff_over_h_ij(1.0)
+    assert abs(radius / _table1_h_ij_mpc() - eq4) < EQ4_AGREEMENT_SIGMA * eq4_error
+    printed = _set5_arithmetic_radius(drag.A0_PRINTED, T_LOW) / MPC
+    value, tolerance = R_EFF_PRINTED_1E7K_MPC
+    assert printed == pytest.approx(value, abs=tolerance)
+    assert abs(printed / _table1_h_ij_mpc() - eq4) > EQ4_DISAGREEMENT_SIGMA * eq4_error
+    # ... and the alternative a0 with set 5 in the 1e8 K medium needs 0.33 h_ij.
+    high = _set5_arithmetic_radius(drag.A0_ALTERNATIVE, T_HIGH) / MPC
+    assert abs(high / _table1_h_ij_mpc() - eq4) > EQ4_DISAGREEMENT_SIGMA * eq4_error
+
+
+def test_alternative_a0_stops_the_mach_third_clump_within_one_h_ij():
+    # docs/design.md: under a0 = 1e-10 cm Table 1's Mach-1/3 radius (0.26 Mpc at 500 km/s in
+    # 1e8 K gas) means M V / F = 0.14 Gyr, M V^2 / F = 73 kpc of travel (about one h_ij), and a
+    # drag 16x the ram pressure rho V^2 pi (2 h_ij)^2 on a 2 h_ij sphere (printed a0: 1.2x).
+    row = paper.table_row(1, "1/3", 1)
+    radius = row.r_eff_mpc[0] * MPC
+    h_ij = radius / row.r_eff_over_h_ij[0]
+    speed = paper.SET2_REGIMES["1/3"][0] * KMS
+    ram = RHO_HOT * speed ** 2 * np.pi * (2 * h_ij) ** 2
+    alternative = drag.drag_force(radius, speed, RHO_HOT, T_HIGH,
+                                  particle_diameter=drag.A0_ALTERNATIVE)
+    assert CLUMP_MASS_G * speed / alternative / drag.GIGAYEAR == pytest.approx(0.14, abs=0.01)
+    assert CLUMP_MASS_G * speed ** 2 / alternative / MPC == pytest.approx(0.073, abs=0.005)
+    assert alternative / ram == pytest.approx(16.0, abs=0.5)
+    assert drag.drag_force(radius, speed, RHO_HOT, T_HIGH) / ram == pytest.approx(1.17, abs=0.05)
+
+
+def test_drag_grows_slower_than_radius_squared_at_the_set5_point():
+    # Sec. 5.1.4 expects the drag to scale as R_eff^2. With the printed a0 at 1529 km/s (Re ~ 700)
+    # d ln F / d ln R is 1.7; with the alternative at 484 km/s (Re ~ 7, mostly Stokes) 1.2.
+    step = 1e-6
+    for a0, temperature, speed, (low, high) in (
+            (drag.A0_PRINTED, T_HIGH, paper.SOUND_SPEED_HIGH.value, (1.6, 1.8)),
+            (drag.A0_ALTERNATIVE, T_LOW, paper.SOUND_SPEED_LOW.value, (1.1, 1.4))):
+        radius = _set5_arithmetic_radius(a0, temperature)
+        forces = drag.drag_force(radius * np.exp([-step, step]), speed * KMS, RHO_HOT,
+                                 temperature, particle_diameter=a0)
+        assert low < np.log(forces[1] / forces[0]) / (2 * step) < high
+
+
+@pytest.mark.parametrize("particle_diameter", [drag.A0_ALTERNATIVE, drag.A0_PRINTED])
 @pytest.mark.parametrize("reynolds", [1e-4, 0.3, 7.4, 850.0, 9999.0, 2e4, 1.9e5, 3e5, 1e7])
 def test_effective_radius_inverts_drag_force_to_round_off(particle_diameter, reynolds):
     eta = drag.dynamic_viscosity(RHO_HOT, T_LOW, particle_diameter=particle_diameter)
@@ -383,6 +433,22 @@ def test_table2_r_eff_errors_are_inconsistent_with_its_ratio_errors():
         assert 0.5 < row.r_eff_mpc[1] / implied < 2.0
 
 
+def test_table2_r_eff_error_is_read_as_the_ratio_columns_imply():
+    # The one convention (tittley2001.TABLE2_R_EFF_ERROR_READ): 0.01 Mpc lies within the range
+    # each row's three ratio columns imply (R_eff times each column's relative error), taken
+    # over the table, and it is Table 1's own printed error; Table 1 is read as printed.
+    implied = [row.r_eff_mpc[0] * error / value for row in paper.TABLE_2
+               for value, error in (row.r_eff_over_h_clump, row.r_eff_over_h_hot,
+                                    row.r_eff_over_h_ij)]
+    assert min(implied) < paper.TABLE2_R_EFF_ERROR_READ < max(implied)
+    for row in paper.TABLE_2:
+        assert row.r_eff_mpc_read == (row.r_eff_mpc[0], paper.TABLE2_R_EFF_ERROR_READ)
+        assert row.r_eff_mpc[1] == 0.1  # kept as printed
+        assert "read as" in row.r_eff_error_note
+    for row in paper.TABLE_1:
+        assert row.r_eff_mpc_read == row.r_eff_mpc
+
+
 def test_baseline_rows_of_the_two_tables():
     # The x1 rows of Tables 1 and 2 have the same n_hot and rho_hot. Mach 2 agrees; Mach 1/3 does
     # not (0.26 +- 0.01 vs 0.34 Mpc, 8 of Table 1's sigma). Either these are different runs or one
@@ -480,20 +546,21 @@ def test_eq4_helper_and_paper_value_registry():
         paper.table_row(1, "3", 1)
 
 
-SET6_CHOICE_RELATIVE = 0.05  # issue 5 quotes "about 5e35" and "~5e36": 5 % covers its rounding
+SET6_CHOICE_RELATIVE = 0.05  # the predictions are quoted to one figure (4e35, 5e35, 5e36)
 
 
 def test_set6_drag_expected_at_mach_third_picks_the_medium():
-    """Issue 5: eq. 4 and the self-consistent drag law give about 5e35 dyne for Mach 1/3 in 1e7 K
-    gas (close to set 6's 6.0e35) and ~5e36 in 1e8 K gas. With the printed a0 the same
-    prediction is ~4e35 in 1e8 K gas instead (sec. 5.2.2 does not say which medium)."""
+    """Sec. 5.2.2 does not say in which medium set 6 ran. Eq. 4 at Mach 1/3 with Table 1's
+    h_ij = 68 kpc and the printed a0 predicts ~4e35 dyne in 1e8 K gas, between set 6's 4.2e35
+    and 6.0e35 (the primary reading: set 6 in the 1e8 K medium). The alternative a0 predicts
+    ~5e35 in 1e7 K gas and ~5e36 in 1e8 K gas."""
     h_ij = 0.068 * MPC  # Table 1 x1 rows: h_ij = 68 kpc
     ratio, _ = paper.eq4_r_eff_over_h_ij(1.0 / 3.0)
+    v = drag.sound_speed(1e8) / 3.0
+    printed = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, 1e8)
+    assert abs(printed / 4e35 - 1.0) < SET6_CHOICE_RELATIVE  # cf. set 6's 4.2e35 and 6.0e35
     for temperature, expected in ((1e7, 5e35), (1e8, 5e36)):
         v = drag.sound_speed(temperature) / 3.0
-        force = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, temperature)
+        force = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, temperature,
+                                particle_diameter=drag.A0_ALTERNATIVE)
         assert abs(force / expected - 1.0) < SET6_CHOICE_RELATIVE
-    v = drag.sound_speed(1e8) / 3.0
-    printed = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, 1e8,
-                              particle_diameter=drag.A0_PRINTED)
-    assert abs(printed / 4e35 - 1.0) < SET6_CHOICE_RELATIVE  # cf. set 6's 4.2e35 and 6.0e35

@@ -57,13 +57,14 @@ def effective_radii(force_dyne, velocity_kms, p):
     force = max(force_dyne, 1e-300)
     mpc = drag_law.MEGAPARSEC
     v = velocity_kms * 1e5
-    consistent = drag_law.effective_radius(force, v, rho, p.temperature_k) / mpc
+    consistent = drag_law.effective_radius(force, v, rho, p.temperature_k,
+                                          particle_diameter=drag_law.A0_ALTERNATIVE) / mpc
     printed = drag_law.effective_radius(force, v, rho, p.temperature_k,
                                         particle_diameter=drag_law.A0_PRINTED) / mpc
     return consistent, printed
 
 
-def deceleration_fit(time, velocity, p, a0=drag_law.A0_SELF_CONSISTENT, points=200):
+def deceleration_fit(time, velocity, p, a0=drag_law.A0_ALTERNATIVE, points=200):
     """Fit R_eff to the clump's V(t) (code units) by integrating dV/dt = -F_D(V, R_eff)/M
     (Tittley et al. 2001 sec. 5.1.2; reference.drag), the initial velocity a nuisance
     parameter: the reference.drag.EffectiveRadiusFit (cgs)."""

@@ -483,7 +483,7 @@ def _density_exponent_rows(summaries):
         first = groups[names[0][1]][0]
         v, temperature = measured(first, "V")[0], measured(first, "T_hot")[0]
         listed = ", ".join(f"x{factor}" for factor in factors)
-        for check, a0, note in (("R_eff", drag_law.A0_SELF_CONSISTENT, "a0 = 1e-10 cm"),
+        for check, a0, note in (("R_eff", drag_law.A0_ALTERNATIVE, "a0 = 1e-10 cm"),
                                 ("R_eff (printed a0)", drag_law.A0_PRINTED, "printed a0")):
             scatter, _ = pooled_radius_scatter(summaries, check)
             radii, errors = [], []
@@ -506,7 +506,7 @@ def _density_exponent_rows(summaries):
                 [t.r_eff_mpc[0] * t.r_eff_over_h_clump[1] / t.r_eff_over_h_clump[0]
                  for t in table], factors, v, temperature, a0)
             name = f"set 3: exponent of drag vs rho_hot, Mach {label} ({listed}), {note}"
-            if a0 == drag_law.A0_SELF_CONSISTENT:
+            if a0 == drag_law.A0_ALTERNATIVE:
                 rows.append(checks.absolute(name + ", vs the paper's ~1/3", ours,
                                             paper.DRAG_DENSITY_EXPONENT_ARITHMETIC.value,
                                             DENSITY_EXPONENT_TOLERANCE, "",
@@ -516,7 +516,7 @@ def _density_exponent_rows(summaries):
                 float(np.hypot(our_error, their_error)), "",
                 f"Tittley+2001 Table 2 R_eff through eq. 1 ({note}), its errors from the "
                 "R_eff/h_clump column; combined error"
-                + ("" if a0 == drag_law.A0_SELF_CONSISTENT else "; shown for the erratum")))
+                + ("" if a0 == drag_law.A0_ALTERNATIVE else "; shown for the erratum")))
     return rows
 
 

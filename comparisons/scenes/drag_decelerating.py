@@ -81,8 +81,8 @@ def summary(result, p):
     v = motion["velocity"][keep, 0]
     mpc, kms = drag_law.MEGAPARSEC, setup.UNITS.velocity_cm_s
     fits = {a0: analysis.deceleration_fit(t[keep], v, p, a0=a0)
-            for a0 in (drag_law.A0_SELF_CONSISTENT, drag_law.A0_PRINTED)}
-    consistent, printed = fits[drag_law.A0_SELF_CONSISTENT], fits[drag_law.A0_PRINTED]
+            for a0 in (drag_law.A0_ALTERNATIVE, drag_law.A0_PRINTED)}
+    consistent, printed = fits[drag_law.A0_ALTERNATIVE], fits[drag_law.A0_PRINTED]
     r_eff, r_err = consistent.radius / mpc, consistent.radius_error / mpc
     r_printed, r_printed_err = printed.radius / mpc, printed.radius_error / mpc
     h_clump, h_hot, h_ij = analysis.smoothing_lengths(result.particles, motion["centre"][-1], p)
@@ -120,7 +120,7 @@ def figure(result, p, out_dir):
 
     s = summary(result, p)
     fits = [("a0 = 1e-10 cm", s["r_eff_mpc"], s["fit_initial_velocity_kms"],
-             drag_law.A0_SELF_CONSISTENT),
+             drag_law.A0_ALTERNATIVE),
             ("printed a0 = 1e-9 cm", s["r_eff_printed_a0_mpc"],
              s["fit_initial_velocity_printed_a0_kms"], drag_law.A0_PRINTED)]
     return drag_figure(result, p, physics(p), out_dir, bottom=lambda axes: deceleration_panels(
