@@ -158,3 +158,29 @@ class Samples:
 
     times: tuple
     name: str = "samples"
+
+
+@dataclass(frozen=True)
+class GroupNeighbourhood:
+    """Measurement: the other particles around a group, at the first step at or after each of
+    ``times``.
+
+    Each sample holds the group's centre of mass (minimum image in a periodic box) and its mean
+    velocity; the ids, positions and velocities relative to them of every particle of another
+    group within ``radius`` of the centre; and the number of (member, other) pairs in each
+    distance bin of ``bins`` (edges, ascending), the raw counts of a cross-correlation function
+    (Tittley et al. 2001 Fig. 6) that can be stacked over samples.
+    """
+
+    group: int
+    times: tuple
+    radius: float
+    bins: tuple
+    name: str = "neighbourhood"
+
+    def __post_init__(self):
+        if not self.radius > 0.0:
+            raise ValueError(f"GroupNeighbourhood.radius must be > 0, got {self.radius!r}")
+        if len(self.bins) < 2 or any(b <= a for a, b in zip(self.bins, self.bins[1:])):
+            raise ValueError("GroupNeighbourhood.bins must be at least two ascending edges, "
+                             f"got {self.bins!r}")

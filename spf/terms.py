@@ -383,6 +383,91 @@ class SamplesMeasurement:
         return self.samples
 
 
+def minimum_image_centre(position, mass, lengths, periodic):
+    """Centre of mass of a compact group; in a periodic box taken about its heaviest member by
+    the minimum image (twice, so a group straddling a face is found whole), then wrapped."""
+    if not periodic:
+        return (mass[:, None] * position).sum(axis=0) / mass.sum()
+    anchor = position[np.argmax(mass)]
+    centre = anchor
+    for _ in range(2):
+        d = position - centre
+        d -= lengths * np.round(d / lengths)
+        centre = centre + (mass[:, None] * d).sum(axis=0) / mass.sum()
+    return centre % lengths
+
+
+class GroupNeighbourhoodMeasurement:
+    """The particles near a group, and the pair-distance histogram, at requested times
+    (spf.physics.GroupNeighbourhood). O(N) per sample plus members x nearby pairs."""
+
+    role = MEASUREMENT
+
+    def __init__(self, spec, state):
+        self.spec = spec
+        self.name = spec.name
+        self.times = sorted(float(t) for t in spec.times)
+        self.bins = np.asarray(spec.bins, dtype=np.float64)
+        self.rows = []
+
+    def record(self, state):
+        if not self.times or state.time < self.times[0]:
+            return
+        while self.times and state.time >= self.times[0]:
+            self.times.pop(0)
+        p = state.particles
+        periodic = state.box.periodic
+        lengths = state.box.lengths if periodic else None
+        members = p.group == self.spec.group
+        x = p.position[members]
+        m = p.mass[members]
+        centre = minimum_image_centre(x, m, lengths, periodic)
+        velocity = (m[:, None] * p.velocity[members]).sum(axis=0) / m.sum()
+        others = np.flatnonzero(~members)
+        d = p.position[others] - centre
+        if periodic:
+            d -= lengths * np.round(d / lengths)
+        r = np.sqrt(np.einsum("ij,ij->i", d, d))
+        near = r < self.spec.radius
+        # pairs: only others within the outer bin edge of some member can count
+        xm = x - centre
+        if periodic:
+            xm -= lengths * np.round(xm / lengths)
+        reach = self.bins[-1] + float(np.sqrt(np.max(np.einsum("ij,ij->i", xm, xm))))
+        candidates = d[r < reach]
+        pair = candidates[None, :, :] - xm[:, None, :]
+        if periodic:
+            pair -= lengths * np.round(pair / lengths)
+        counts, _ = np.histogram(np.sqrt(np.einsum("ijk,ijk->ij", pair, pair)), self.bins)
+        self.rows.append((state.time, centre, velocity, p.ids[others[near]], d[near],
+                          p.velocity[others[near]] - velocity, counts, int(members.sum()),
+                          int(others.size)))
+
+    def result(self):
+        """Arrays over samples: time, centre, velocity (S, 3), pair_counts (S, bins - 1),
+        n_members, n_others; and the neighbours of sample k at offsets[k]:offsets[k + 1] of
+        ids, position and relative_velocity (relative to the centre and its velocity)."""
+        sizes = [len(row[3]) for row in self.rows]
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+
+        def stack(k, width):
+            parts = [row[k] for row in self.rows]
+            return np.concatenate(parts).reshape(-1, width) if parts else np.zeros((0, width))
+
+        return {"time": np.array([row[0] for row in self.rows]),
+                "centre": np.array([row[1] for row in self.rows]).reshape(-1, 3),
+                "velocity": np.array([row[2] for row in self.rows]).reshape(-1, 3),
+                "offsets": offsets,
+                "ids": (np.concatenate([row[3] for row in self.rows]) if self.rows
+                        else np.zeros(0, np.int64)),
+                "position": stack(4, 3), "relative_velocity": stack(5, 3),
+                "pair_counts": np.array([row[6] for row in self.rows]).reshape(
+                    -1, len(self.bins) - 1),
+                "bins": self.bins,
+                "n_members": np.array([row[7] for row in self.rows], dtype=np.int64),
+                "n_others": np.array([row[8] for row in self.rows], dtype=np.int64)}
+
+
 TERMS = {
     physics.Hydro: HydroTerm,
     physics.Gravity: GravityTerm,
@@ -394,6 +479,7 @@ TERMS = {
     physics.Track: TrackMeasurement,
     physics.GroupMotion: GroupMotionMeasurement,
     physics.Samples: SamplesMeasurement,
+    physics.GroupNeighbourhood: GroupNeighbourhoodMeasurement,
 }
 
 

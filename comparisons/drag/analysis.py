@@ -1,8 +1,9 @@
-"""Measurements of the clump-drag runs: drag, R_eff, smoothing lengths, remoras, correlation.
+"""Measurements of the clump-drag runs: drag, R_eff, smoothing lengths, cross-section.
 
 Conventions (stated in the report): drag = -x component of the hydrodynamic force on the clump;
-R_eff inverts Tittley et al. 2001 eq. 1 with the self-consistent a0 = 1e-10 cm (the printed
-a0 = 1e-9 cm is reported alongside, reference/drag.py explains the erratum).
+R_eff inverts Tittley et al. 2001 eq. 1 with the printed a0 = 1e-9 cm, the primary reading of
+docs/design.md; the alternative a0 = 1e-10 cm is computed alongside (reference/drag.py gives the
+evidence for each). Remoras and the correlation shell: comparisons.drag.remoras.
 """
 
 import numpy as np
@@ -11,25 +12,29 @@ from scipy.spatial import cKDTree
 from reference import drag as drag_law
 
 from . import setup
+from . import stats
 
-BLOCKS = 10  # block averaging of a force history for the error of its mean
 FAR_FROM_CLUMP_MPC = 0.5  # "undisturbed medium": hot particles farther than this from the clump
 
 
-def mean_drag(result, transient_fraction):
-    """(mean drag, its error) in dyne: minus the x force on the clump after the transient,
-    the error being the standard error of BLOCKS block means."""
+def drag_series(result, transient_fraction):
+    """(times, drag in dyne) after the transient: minus the x force on the clump."""
     record = result.records["drag"]
     t = record["time"]
     keep = t >= transient_fraction * t[-1]
-    force = -setup.force_to_dyne(record["force"][keep, 0])
-    blocks = np.array_split(force, BLOCKS)
-    means = np.array([b.mean() for b in blocks if len(b)])
-    return float(force.mean()), float(means.std(ddof=1) / np.sqrt(len(means)))
+    return t[keep], -setup.force_to_dyne(record["force"][keep, 0])
+
+
+def mean_drag(result, transient_fraction):
+    """(mean drag, its error) in dyne after the transient, the error being the standard error
+    of stats.BLOCKS block means."""
+    return stats.block_mean_error(drag_series(result, transient_fraction)[1])
 
 
 def pair_length(h_hot, h_clump, symmetrisation):
-    """h_ij for a hot-clump pair; for kernel averaging the larger h, the averaged kernel's reach."""
+    """h_ij for a hot-clump pair, the length R_eff/h_ij is measured in. The kernel-average rule,
+    defined here only: for kernel averaging the larger h, the averaged kernel's reach (Tittley et
+    al. 2001 sec. 5.1.4: "for kernel averaging we have h_ij ~ h_hot, which is a maximum")."""
     return {"arithmetic": 0.5 * (h_hot + h_clump),
             "harmonic": 2 * h_hot * h_clump / (h_hot + h_clump),
             "geometric": np.sqrt(h_hot * h_clump),
@@ -52,19 +57,16 @@ def smoothing_lengths(particles, centre, p):
 
 
 def effective_radii(force_dyne, velocity_kms, p):
-    """R_eff (Mpc) from eq. 1 for the self-consistent and the printed a0."""
+    """R_eff (Mpc) from eq. 1: (printed a0, alternative a0 = 1e-10 cm)."""
     rho = p.hot_density_gcc * p.mass_density_factor
     force = max(force_dyne, 1e-300)
-    mpc = drag_law.MEGAPARSEC
     v = velocity_kms * 1e5
-    consistent = drag_law.effective_radius(force, v, rho, p.temperature_k,
-                                          particle_diameter=drag_law.A0_ALTERNATIVE) / mpc
-    printed = drag_law.effective_radius(force, v, rho, p.temperature_k,
-                                        particle_diameter=drag_law.A0_PRINTED) / mpc
-    return consistent, printed
+    return tuple(drag_law.effective_radius(force, v, rho, p.temperature_k,
+                                           particle_diameter=a0) / drag_law.MEGAPARSEC
+                 for a0 in (drag_law.A0_PRINTED, drag_law.A0_ALTERNATIVE))
 
 
-def deceleration_fit(time, velocity, p, a0=drag_law.A0_ALTERNATIVE, points=200):
+def deceleration_fit(time, velocity, p, a0=drag_law.A0_PRINTED, points=200):
     """Fit R_eff to the clump's V(t) (code units) by integrating dV/dt = -F_D(V, R_eff)/M
     (Tittley et al. 2001 sec. 5.1.2; reference.drag), the initial velocity a nuisance
     parameter: the reference.drag.EffectiveRadiusFit (cgs)."""
@@ -75,45 +77,6 @@ def deceleration_fit(time, velocity, p, a0=drag_law.A0_ALTERNATIVE, points=200):
     rho = p.hot_density_gcc * p.mass_density_factor
     return drag_law.fit_effective_radius(t[pick], v[pick], mass, rho, p.temperature_k,
                                          particle_diameter=a0)
-
-
-def captured_hot_particles(particles, centre, clump_velocity, box_mpc, radius, speed_fraction):
-    """Indices of hot particles captured by the clump in one state: within ``radius`` of the
-    clump centre (minimum image) and moving within ``speed_fraction`` |V_clump| of the clump's
-    velocity. A remora must pass this at each of the last outputs of a run (a dwell time)."""
-    hot = particles.group != setup.CLUMP
-    d = minimum_image(particles.position - centre, box_mpc)
-    near = np.einsum("ij,ij->i", d, d) < radius * radius
-    dv = particles.velocity - clump_velocity
-    speed = np.sqrt(np.einsum("ij,ij->i", dv, dv))
-    slow = speed < speed_fraction * float(np.linalg.norm(clump_velocity))
-    return particles.ids[hot & near & slow]
-
-
-def remoras(states, box_mpc, radius, speed_fraction):
-    """Ids captured in every one of ``states`` = [(particles, centre, clump_velocity), ...]."""
-    captured = None
-    for particles, centre, velocity in states:
-        ids = set(captured_hot_particles(particles, centre, velocity, box_mpc, radius,
-                                         speed_fraction).tolist())
-        captured = ids if captured is None else captured & ids
-    return sorted(captured or ())
-
-
-def sample_states(result):
-    """[(particles, clump centre, clump velocity)] at each of the run's "samples" records."""
-    motion = result.records["clump"]
-    states = []
-    for time, particles in result.records["samples"]:
-        k = min(int(np.searchsorted(motion["time"], time)), len(motion["time"]) - 1)
-        states.append((particles, motion["centre"][k], motion["velocity"][k]))
-    return states
-
-
-def remoras_of_run(result, p, h_ij):
-    """Ids of the remoras of a run by the criterion of its parameters (comparisons.drag.setup.DragParams)."""
-    return remoras(sample_states(result), p.box_mpc, p.remora_radius_hij * h_ij,
-                   p.remora_speed_fraction)
 
 
 def shell_peak(r, xi, r_min, r_max):

@@ -19,7 +19,7 @@ from . import analysis
 from . import setup
 from ..common.plotting import stamp_figure
 
-CORRELATION_BINS_KPC = np.linspace(2.0, 400.0, 100)
+CORRELATION_BINS_KPC = np.asarray(setup.CORRELATION_BINS_KPC)
 
 
 def clump_frame(particles, centre, box):
@@ -81,9 +81,15 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
 
     ax = axes[0, 2]
     r, xi_clump, xi_hot = correlation(particles, p)
-    ax.semilogy(r, 1.0 + xi_clump, label="hot about clump")
-    ax.semilogy(r, 1.0 + xi_hot, "--", label="hot about hot")
-    ax.axvline(2 * h_ij / setup.KPC, color="0.5", lw=0.8, label="2 h_ij")
+    ax.semilogy(r, 1.0 + xi_clump, color="0.6", lw=0.8, label="hot about clump, final state")
+    ax.semilogy(r, 1.0 + xi_hot, "--", label="hot about hot, final state")
+    stacked = _stacked(result, p, h_clump, h_hot)
+    if stacked is not None:
+        ax.errorbar(stacked.radius / setup.KPC, stacked.one_plus_xi, stacked.error, fmt="-",
+                    color="C3", lw=1.2, elinewidth=0.6,
+                    label=f"hot about clump, {stacked.samples} samples stacked")
+    ax.axvline(2 * (h_clump + h_hot) / 2 / setup.KPC, color="0.5", lw=0.8,
+               label="2 h_ij (arithmetic)")
     ax.set(xlabel="r [kpc]", ylabel="1 + xi(r)", title="(6) correlation function")
     ax.legend(fontsize=8)
 
@@ -102,6 +108,24 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def _remora_count(result, p, h_clump, h_hot):
+    from . import run_checks
+
+    transient = getattr(p, "transient_fraction", 0.0)
+    return run_checks.remora_measurement(result, p, h_clump, h_hot, transient)[1]
+
+
+def _stacked(result, p, h_clump, h_hot):
+    """The stacked correlation over the remora window, or None if the run has no window."""
+    from . import remoras
+
+    count = _remora_count(result, p, h_clump, h_hot)
+    if count is None:
+        return None
+    return remoras.stacked_correlation(result.records["neighbourhood"], p.box_mpc ** 3,
+                                       count.window)
 
 
 def _grazer_panels(axes, track, motion, p):
@@ -135,7 +159,7 @@ def _grazer_panels(axes, track, motion, p):
     axes[2].legend(fontsize=8)
 
 
-def deceleration_panels(axes, result, p, fits, fit_start, h_ij):
+def deceleration_panels(axes, result, p, fits, fit_start, h_clump, h_hot):
     """V(t) of the clump with the drag-law curves of the fits (``fits``: [(label, R_eff in Mpc,
     fitted initial velocity in km/s, a0 in cm)], starting at code time ``fit_start``), the
     residuals of each fit, and the remora criterion (``remora_panel``)."""
@@ -165,23 +189,69 @@ def deceleration_panels(axes, result, p, fits, fit_start, h_ij):
     res.axhline(0.0, color="0.5", lw=0.8)
     res.set(xlabel="t [Gyr]", ylabel="V - V_fit [km/s]", title="fit residuals")
     res.legend(fontsize=7)
-    remora_panel(axes[2], result, p, h_ij)
+    remora_panel(axes[2], result, p, h_clump, h_hot)
 
 
-def remora_panel(ax, result, p, h_ij):
-    """Hot particles near the clump at the last sample: speed relative to the clump (in units
-    of the clump's speed) against distance (in h_ij), with the remora criterion's box."""
-    particles, centre, velocity = analysis.sample_states(result)[-1]
-    hot = particles.group == setup.MEDIUM
-    d = clump_frame(particles, centre, p.box_mpc)[hot]
-    r = np.sqrt(np.einsum("ij,ij->i", d, d)) / h_ij
-    dv = particles.velocity[hot] - velocity
-    speed = np.sqrt(np.einsum("ij,ij->i", dv, dv)) / max(float(np.linalg.norm(velocity)), 1e-30)
-    near = r < 6.0
-    ax.plot(r[near], speed[near], ".", ms=3, color="C0")
-    ax.plot([0, p.remora_radius_hij, p.remora_radius_hij], [p.remora_speed_fraction] * 2 + [0],
-            "r-", lw=1, label="remora criterion (at every sample)")
+def remora_panel(ax, result, p, h_clump, h_hot):
+    """Every hot particle inside the residence radius at both ends of the remora window: its
+    comoving ratio (displacement relative to the clump / the clump's displacement) against its
+    final distance in h_ij, filled when it stayed inside throughout, with the criterion's box."""
+    count = _remora_count(result, p, h_clump, h_hot)
+    if count is None:
+        ax.text(0.5, 0.5, "no remora window in this run", ha="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return
+    h_ij = 0.5 * (h_clump + h_hot)
+    x = count.final_radius / h_ij
+    ax.plot(x[count.resident], count.comoving_ratio[count.resident], "o", ms=3, color="C3",
+            label=f"resident throughout ({int(count.resident.sum())})")
+    ax.plot(x[~count.resident], count.comoving_ratio[~count.resident], ".", ms=3, color="C0",
+            label="inside at both ends only")
+    ax.plot([0, p.remora_radius_hij, p.remora_radius_hij], [p.remora_comoving_fraction] * 2
+            + [0], "r-", lw=1, label=f"remora: {len(count.ids)}")
     ax.axvline(2.0, color="0.5", ls=":", lw=0.8, label="2 h_ij")
-    ax.set(xlabel="r / h_ij", ylabel="|v - V_clump| / |V_clump|", ylim=(0, 2),
-           title="hot particles near the clump, last sample")
+    ax.set(xlabel="r / h_ij at the end (arithmetic h_ij)",
+           ylabel="displacement relative to the clump / clump travel",
+           title=f"remora window: clump travel {count.window.travel * 1e3:.0f} kpc, "
+                 f"{count.window.samples} samples", ylim=(0, 1.2))
     ax.legend(fontsize=7)
+
+
+def figure2(summaries, params_class, path):
+    """Tittley+2001 Figure 2: R_eff/h_ij against Mach for the set-1 models (default setting),
+    both readings, with eq. 4 and R_eff = 2 h_ij."""
+    import matplotlib.pyplot as plt
+
+    from . import cases, fixed_rows, runs, stats
+
+    axes = tuple(cases.ABLATION_AXES)
+    models = [m for m in runs.models_of(runs.runs_from(summaries, params_class))
+              if runs.setting(m.params, axes) == runs.default_setting(params_class, axes)]
+    set5 = fixed_rows.set5_models(models, params_class, axes)
+    scatter, _, block = fixed_rows.drag_scatter(set5)
+    excess = stats.excess_scatter(scatter, block)
+    set1 = fixed_rows.set1_models(models, params_class, axes)
+    if not set1:
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    mach = np.logspace(-1.1, 0.4, 100)
+    for printed, fill, label in ((True, "full", "printed a0 = 1e-9 cm"),
+                                 (False, "none", "alternative a0 = 1e-10 cm")):
+        data = fixed_rows.set1_points(set1, excess, printed)
+        for temperature, marker in ((1e7, "o"), (1e8, "s")):
+            pick = data[:, 3] == temperature
+            ax.errorbar(data[pick, 0], data[pick, 1], data[pick, 2], fmt=marker,
+                        fillstyle=fill, label=f"spf, {temperature:.0e} K, {label}")
+        a, _ = fixed_rows.fit_eq4(data)
+        if np.isfinite(a):
+            ax.plot(mach, a * mach ** -0.5, "C2--" if printed else "C3:",
+                    label=f"spf fit, {label}: {a:.2f} M^-1/2")
+    ax.plot(mach, 2.4 * mach ** -0.5, "k-", label="paper eq. 4: 2.4 M^-1/2")
+    ax.axhline(2.0, color="0.5", ls=":", label="R_eff = 2 h_ij")
+    ax.set(xscale="log", yscale="log", xlabel="Mach", ylabel="R_eff / h_ij",
+           title="Figure 2: effective radius against Mach number")
+    ax.legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

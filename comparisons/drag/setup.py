@@ -23,9 +23,12 @@ from spf.gravity import GRAVITY_METHODS
 from spf.gravity.softening import SOFTENING_KERNELS
 from spf.kernels import KERNELS
 from spf.particles import Box, Particles
-from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro, Samples
+from reference.tittley2001 import DENSITY_CONTRAST as PAPER_DENSITY_CONTRAST
+from spf.physics import (ConstantVelocity, GroupForce, GroupMotion, GroupNeighbourhood, Gravity,
+                         Hydro)
 from spf.symmetrisation import SYMMETRISATIONS
-from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, internal_energy_from_temperature)
+from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, SOLAR_MASS_G,
+                       internal_energy_from_temperature)
 
 from ..common.cost import Cost, courant_steps, periodic_fit_problem, smoothing_length
 from ..common.parameters import parameter
@@ -39,6 +42,16 @@ PERIODIC_METHODS = tuple(name for name, method in GRAVITY_METHODS.items() if met
 # The relaxed clump's half-mass radius (clump_relax, seed 0): its smoothing lengths sit at
 # h_min, or near this when h_min is 0.
 RELAXED_CLUMP_RADIUS_KPC = 5.0
+DENSITY_CONTRAST = PAPER_DENSITY_CONTRAST.value  # sec. 4, set 1: clump / medium density
+CLUMP_PREPARATIONS = ("relaxed", "contrast100")
+REALISATION_SEEDS = (0, 1, 2)  # glass and clump seeds: three realisations of each model (the
+# first is the default model's, the others are extra realisations judged across cases)
+CORRELATION_BINS_KPC = tuple(np.linspace(2.0, 400.0, 100))  # Fig. 6's range; 4 kpc bins
+NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 kpc and the
+# residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
+# The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
+# new Hydro option into the drag suite is a DragParams field plus its name here.
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta")
 
 
 @dataclass(frozen=True)
@@ -91,20 +104,42 @@ class DragParams:
     travel_mpc: float = parameter(1.2, "distance the clump travels (at its initial speed)",
                                   units="Mpc", above=0.0)
     output_times: tuple = parameter((), "extra snapshot times", units="Mpc/(km/s)", minimum=0.0)
-    # Remoras (sec. 5.2.1; the paper gives no criterion): hot particles within remora_radius_hij
-    # h_ij of the clump centre moving within remora_speed_fraction of the clump's speed relative
-    # to it, at each of remora_samples samples spread over the last remora_dwell_fraction of
-    # the run.
-    # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
-    remora_radius_hij: float = parameter(3.0, "remora: within this of the clump centre",
-                                         units="h_ij", above=0.0)
-    # co-moving: within a quarter of the clump's speed
-    remora_speed_fraction: float = parameter(0.25, "remora: moving within this fraction of the "
-                                             "clump's speed relative to it", above=0.0)
-    # captured throughout the last 20 % of the run
-    remora_dwell_fraction: float = parameter(0.2, "remora: captured throughout this last "
-                                             "fraction of the run", above=0.0, maximum=1.0)
-    remora_samples: int = parameter(5, "remora: samples over the dwell", minimum=1)
+    # The clump (sec. 4): "relaxed" is the paper's recipe as spf reads it (100 particles at random
+    # inside 72 kpc, relaxed in isolation under gravity and pressure: clump_relax), which ends as
+    # a ~5 kpc clump whose SPH density (438 rho_hot) is set by h_min, not by the paper's stated
+    # contrast; "contrast100" keeps the contrast the paper states (see contrast100_clump).
+    clump_preparation: str = parameter("relaxed", "how the clump is made: relaxed in isolation, "
+                                       "or a uniform sphere at the paper's density contrast "
+                                       "of 100", choices=CLUMP_PREPARATIONS)
+    # Remoras (sec. 5.2.1; the paper gives no numeric criterion; comparisons.drag.remoras). These
+    # defaults were fixed from the paper's words before any count was made, and are not tuned:
+    # residence radius, in h_ij = (h_hot + h_clump)/2 (sec. 5.2.1's definition): the remoras
+    # "form a narrow shell about the clump at ... 2h_ij" and "oscillate outside the radius of
+    # twice the averaged smoothing radius", bouncing between 2 h_ij and 2 h_hot; with the
+    # paper's h_hot/h_clump = 2.7, 2 h_hot = 2.9 h_ij, so 3 h_ij holds the whole bounce and no more
+    remora_radius_hij: float = parameter(3.0, "remora: stays within this of the clump centre "
+                                         "throughout the window", units="h_ij", above=0.0)
+    # time-averaged co-motion: over the window the particle moved less than half as far relative
+    # to the clump as the clump moved through the medium. Remoras "move with the clump", are
+    # brought "to rest relative to the moving clump" (ratio ~0), while the flow passes at the
+    # clump's speed (ratio ~1); the paper gives no threshold, so the midpoint between the two
+    remora_comoving_fraction: float = parameter(0.5, "remora: displacement relative to the "
+                                                "clump below this fraction of the clump's "
+                                                "travel over the window", above=0.0)
+    # the window is the last stretch of the run in which the clump moved this many residence
+    # diameters (2 x remora_radius_hij h_ij): the shortest in which a particle carried past at
+    # the clump's speed cannot stay within the residence radius throughout, so particles
+    # accreted late in the run ("as particles are accreted", sec. 5.2.1) still count
+    remora_window_diameters: float = parameter(1.0, "remora window: the clump's last travel of "
+                                               "this many residence diameters",
+                                               units="diameters", above=0.0)
+    # the instantaneous count (info only): inside the residence radius and moving within 25 %
+    # of the clump's speed relative to it at the last sample
+    remora_instant_speed_fraction: float = parameter(0.25, "instantaneous count: moving within "
+                                                     "this fraction of the clump's speed "
+                                                     "relative to it", above=0.0)
+    neighbourhood_samples: int = parameter(100, "samples of the clump's surroundings, evenly "
+                                           "over the run", units="samples", minimum=2)
 
     @property
     def t_end(self):
@@ -146,7 +181,7 @@ def initial_conditions(p):
     density = p.hot_density_gcc * p.mass_density_factor / UNITS.density_g_cm3
     hot_mass = density * length ** 3 / n_hot
     u_hot = internal_energy_from_temperature(p.temperature_k, p.mu, p.gamma) / UNITS.velocity_cm_s ** 2
-    clump, _ = relaxed_clump(**clump_overrides(p))
+    clump = clump_state(p)
     centre = np.array([p.start_fraction * length, 0.5 * length, 0.5 * length])
     d = position - centre
     keep = np.einsum("ij,ij->i", d, d) >= (p.clear_radius_kpc * KPC) ** 2
@@ -166,10 +201,56 @@ def initial_conditions(p):
     return particles, Box((length,) * 3), UNITS
 
 
+def contrast100_radius_mpc(p):
+    """Radius [Mpc] of the sphere whose mean density is DENSITY_CONTRAST x rho_hot for the
+    clump's mass: R = (3 M / (4 pi 100 rho_hot))^(1/3) = 54.5 kpc for the paper's clump (the
+    base rho_hot: set 3 changes the medium only, "nothing was changed for the clump")."""
+    mass_g = p.clump_mass_msun * SOLAR_MASS_G
+    radius_cm = (3.0 * mass_g / (4.0 * np.pi * DENSITY_CONTRAST * p.hot_density_gcc)) ** (1 / 3)
+    return radius_cm / UNITS.length_cm
+
+
+def contrast100_clump(p):
+    """The clump at the paper's density contrast (sec. 4: the media "are 1/100 as dense as the
+    cold clumps"): a uniform sphere of radius contrast100_radius_mpc, the n_clump particles of
+    the relaxed glass nearest a point (so the sphere starts relaxed, without particle noise),
+    at rest at the clump temperature, centred on its centre of mass.
+
+    Why not relaxed in isolation: at 1e4 K the clump's thermal energy is ~1 % of its softened
+    gravitational energy, so no equilibrium of this size exists under the paper's forces, and
+    any relaxation with them collapses it (clump_relax: to ~5 kpc). Holding it up with a
+    repulsion is set 6's experiment (clump_repulsion_kpc) and changes the very dynamics the
+    option is to isolate. So it starts at contrast 100 and evolves freely under gravity and
+    pressure in the run; every run records its radius and density at the start and the end."""
+    n = p.n_clump * p.number_density_factor
+    glass, _ = cached_glass(n_particles=max(13000, 40 * n), seed=p.clump_seed)
+    d = glass.position - 0.5
+    d -= np.round(d)
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    order = np.argsort(r)
+    # the sphere's edge midway between the n-th and the (n+1)-th particle
+    scale = contrast100_radius_mpc(p) / (0.5 * (r[order[n - 1]] + r[order[n]]))
+    position = d[order[:n]] * scale
+    position -= position.mean(axis=0)
+    mass = np.full(n, p.clump_mass_msun * SOLAR_MASS_G / UNITS.mass_g / n)
+    u = internal_energy_from_temperature(p.clump_temperature_k, p.mu, p.gamma) \
+        / UNITS.velocity_cm_s ** 2
+    return Particles(position, np.zeros((n, 3)), mass, np.full(n, u),
+                     smoothing_length=np.full(n, p.h_min_kpc * KPC))
+
+
+def clump_state(p):
+    """The clump of ``p.clump_preparation``, centred on the origin and at rest."""
+    if p.clump_preparation == "contrast100":
+        return contrast100_clump(p)
+    clump, _ = relaxed_clump(**clump_overrides(p))
+    return clump
+
+
 def hydro(p, split_viscosity=False):
-    return Hydro(symmetrisation=p.symmetrisation, kernel=p.kernel, n_sph=p.n_sph,
-                 smoothing=p.smoothing, h_min=p.h_min_kpc * KPC, alpha=p.alpha, beta=p.beta,
-                 gamma=p.gamma, split_viscosity=split_viscosity)
+    """spf.physics.Hydro with the run's ENGINE_OPTIONS and the drag suite's fixed settings."""
+    return Hydro(**{name: getattr(p, name) for name in ENGINE_OPTIONS},
+                 h_min=p.h_min_kpc * KPC, gamma=p.gamma, split_viscosity=split_viscosity)
 
 
 def grazer_ids(p, count):
@@ -208,14 +289,13 @@ def case_is_judged(overrides):
             and int(overrides.get("clump_seed", 0)) == 0)
 
 
-def sample_times(p):
-    """Times of the remora samples: evenly over the last remora_dwell_fraction of the run."""
-    start = (1.0 - p.remora_dwell_fraction) * p.t_end
-    return tuple(np.linspace(start, p.t_end, p.remora_samples))
-
-
-def samples(p):
-    return Samples(sample_times(p), name="samples")
+def neighbourhood(p):
+    """The clump's surroundings at neighbourhood_samples times evenly over the run (remoras and
+    the stacked correlation function, comparisons.drag.remoras)."""
+    times = tuple(float(t) for t in np.linspace(p.t_end / p.neighbourhood_samples, p.t_end,
+                                                p.neighbourhood_samples))
+    return GroupNeighbourhood(CLUMP, times, NEIGHBOURHOOD_RADIUS_MPC,
+                              tuple(b * KPC for b in CORRELATION_BINS_KPC), name="neighbourhood")
 
 
 def constraint(p):

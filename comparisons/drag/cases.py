@@ -1,0 +1,136 @@
+"""The drag suite's cases: the paper's sets (full tier), the open questions, and the ablation
+tier generated from a table of option axes x the claims' models x the realisations.
+
+Case names are for folders and the report only; every row is keyed on the parameters
+(comparisons.drag.runs), so renaming a case changes no row. Cases that would run the same model
+twice (the same physics and seed; see runs.physics_key) are merged, keeping the longest run.
+
+Adding an engine option to the ablation is one line in ABLATION_AXES (its DragParams field and
+setup.ENGINE_OPTIONS entry being the other two).
+"""
+
+from spf.symmetrisation import SYMMETRISATIONS
+
+from . import runs
+from . import setup
+
+# The options the ablation varies, each with its values, the default first. The engine's
+# options (neighbour_count, density_estimate, viscosity_density, tc92 pairs) join here once
+# spf.physics.Hydro has them.
+ABLATION_AXES = {
+    "clump_preparation": setup.CLUMP_PREPARATIONS,
+}
+
+PRIMARY_T, ALTERNATIVE_T = 1e8, 1e7  # set 5 and set 6: the printed reading's medium, and the
+# alternative reading's (docs/design.md, "Drag law")
+SET2_MODELS = (("1/3", 1e8, 500.0), ("1", 1e7, 500.0), ("2", 1e7, 1000.0))  # sec. 4, set 2
+SET1_MACHS = {1e7: (2.0, 1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1),
+              1e8: (1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1)}
+# Set 1 spans 100-1000 km/s (Mach 0.2-2) in 1e7 K gas and 150-2250 km/s (Mach 0.1-1.5) in 1e8 K
+# gas (sec. 4); Mach 0.1 and 0.15 in both media answer the paper's open question of a plateau
+# below Mach 0.2 (sec. 6).
+SET6_REPULSION_KPC = 36.0  # the extended clump: repulsion over h_min (clump_relax.repulsion)
+SLOW_TRAVEL_MPC = 0.6  # set 1 below Mach 0.5: keep the run within ~2500 steps
+
+
+def velocity(mach, temperature_k):
+    """V = M V_s (eq. 3), rounded to 0.1 km/s."""
+    return round(float(mach * setup.sound_speed_kms(temperature_k)), 1)
+
+
+def realised(name, overrides, seeds=setup.REALISATION_SEEDS):
+    """The case and its extra realisations (glass and clump seed k)."""
+    out = {}
+    for seed in seeds:
+        extra = {"glass_seed": seed, "clump_seed": seed} if seed else {}
+        out[name + (f" seed={seed}" if seed else "")] = {**overrides, **extra}
+    return out
+
+
+def merged(cases, params_class):
+    """``cases`` without those that repeat a model and seed already listed (the longer travel
+    kept, under the first name)."""
+    kept = {}
+    for name, overrides in cases.items():
+        params = runs.resolved_parameters({"overrides": overrides}, params_class)
+        key = (runs.physics_key(params), tuple(params[k] for k in runs.REALISATION_KEYS))
+        if key not in kept or params["travel_mpc"] > kept[key][2]:
+            kept[key] = (kept.get(key, (name,))[0], overrides, params["travel_mpc"])
+    return {name: overrides for name, overrides, _ in kept.values()}
+
+
+def fixed_full_cases(params_class):
+    """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most."""
+    cases = {}
+    for temperature in (PRIMARY_T, ALTERNATIVE_T):
+        for name in SYMMETRISATIONS:
+            cases.update(realised(f"set5 T={temperature:.0e} {name}", {
+                "symmetrisation": name, "temperature_k": temperature,
+                "velocity_kms": velocity(1.0, temperature)}))
+    for temperature in (PRIMARY_T, ALTERNATIVE_T):
+        third = {"temperature_k": temperature, "velocity_kms": velocity(1 / 3, temperature)}
+        # the compact clump also tracks hot particles near its path (figs 7-9)
+        cases[f"set6 T={temperature:.0e} compact"] = {**third, "track_grazers": 12}
+        cases[f"set6 T={temperature:.0e} extended"] = {**third,
+                                                       "clump_repulsion_kpc": SET6_REPULSION_KPC}
+    for temperature, machs in SET1_MACHS.items():
+        for mach in machs:
+            cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
+                "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
+                "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
+    return merged(cases, params_class)
+
+
+def decelerating_full_cases(params_class):
+    """Sets 2 and 3 (x1 models in three realisations), and set 3 with geometric symmetrisation
+    (the paper's untested prediction F ~ rho_hot^(2/3), sec. 5.1.3)."""
+    cases = {}
+    for label, temperature, v in SET2_MODELS:
+        cases.update(realised(f"M={label} x1", {"temperature_k": temperature,
+                                                 "velocity_kms": v}))
+    for factor in (2, 5):
+        for label, temperature, v in SET2_MODELS:
+            base = {"temperature_k": temperature, "velocity_kms": v}
+            cases[f"set2 M={label} n x{factor}"] = {**base, "number_density_factor": factor}
+            cases[f"set3 M={label} rho x{factor}"] = {**base, "mass_density_factor": factor}
+    for factor in (1, 2, 5):
+        for label, temperature, v in SET2_MODELS:
+            cases[f"set3 geometric M={label} rho x{factor}"] = {
+                "temperature_k": temperature, "velocity_kms": v, "mass_density_factor": factor,
+                "symmetrisation": "geometric"}
+    return merged(cases, params_class)
+
+
+# The models behind the claims the ablation follows (issue 12 item 5), per scene.
+FIXED_CLAIM_MODELS = {
+    **{f"set5 {name}": {"symmetrisation": name, "temperature_k": PRIMARY_T,
+                        "velocity_kms": velocity(1.0, PRIMARY_T)}
+       for name in ("kernel", "arithmetic", "harmonic")},
+    "set6 compact": {"temperature_k": PRIMARY_T, "velocity_kms": velocity(1 / 3, PRIMARY_T)},
+    "set6 extended": {"temperature_k": PRIMARY_T, "velocity_kms": velocity(1 / 3, PRIMARY_T),
+                      "clump_repulsion_kpc": SET6_REPULSION_KPC},
+}
+DECELERATING_CLAIM_MODELS = {"M=1/3 x1": {"temperature_k": 1e8, "velocity_kms": 500.0}}
+
+
+def settings(axes=None):
+    """The ablation's settings: the defaults, then each other value of one axis at a time."""
+    axes = ABLATION_AXES if axes is None else axes
+    out = [{}]
+    for key, values in axes.items():
+        out += [{key: value} for value in values[1:]]
+    return out
+
+
+def setting_label(setting):
+    return ", ".join(f"{k}={v}" for k, v in setting.items()) or "defaults"
+
+
+def ablation_cases(claim_models, params_class, axes=None):
+    """Every setting x claim model x realisation."""
+    cases = {}
+    for setting in settings(axes):
+        for name, overrides in claim_models.items():
+            cases.update(realised(f"{setting_label(setting)} | {name}",
+                                  {**overrides, **setting}))
+    return merged(cases, params_class)
