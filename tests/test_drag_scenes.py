@@ -37,11 +37,61 @@ def test_small_decelerating_model_slows_down(tmp_path):
     assert check(checks, "clump slows down (V_end / V_0)").passed
     v = result.records["clump"]["velocity"][:, 0]
     assert v[-1] < v[0]
-    # remoras and the shell are measured in every run (judged across runs in the tier checks)
-    assert check(checks, "remoras").measured >= 0
-    assert np.isfinite(check(checks, "correlation shell: radius / 2 h_ij").measured)
-    assert len(result.records["samples"]) == drag_decelerating.Params().remora_samples
+    # the neighbourhood is sampled evenly over the run for the remoras and the stacked shell
+    record = result.records["neighbourhood"]
+    p = drag_decelerating.Params(**SMALL)
+    # one sample per requested time, or per step when the steps are longer than the spacing
+    assert min(p.neighbourhood_samples, 20) <= len(record["time"]) <= p.neighbourhood_samples
+    assert np.all(np.diff(record["time"]) > 0) and record["time"][-1] <= p.t_end * (1 + 1e-12)
+    # 0.2 Mpc is under one residence diameter after the transient: no remora window, so the
+    # count is NaN and the run-length rule says so
+    assert np.isnan(check(checks, "remoras").measured)
+    assert not check(checks, "run length: samples in the remora window").passed
     assert any(tmp_path.rglob("*.png"))  # figs 4-6 and V(t) with its fits
+
+
+def test_a_run_too_short_to_measure_fails_its_run_length_rules(tmp_path):
+    """Issue 10: `spf run drag_fixed --set velocity_kms=100000 --set travel_mpc=0.1` took 20
+    steps and passed every check. Each rule of comparisons.drag.run_checks now fails it."""
+    from comparisons.harness.cli import main
+
+    fast = {**SMALL, "velocity_kms": 100000.0, "travel_mpc": 0.1}
+    _, checks, summary = run_scene(drag_fixed, fast, progress=False)
+    rules = [c for c in checks if c.check.startswith("run length")]
+    assert len(rules) == 4 and all(c.judged and not c.passed for c in rules)
+    assert summary["passed"] is False
+    sets = [f"--set={key}={value}" for key, value in fast.items()]
+    assert main(["run", "drag_fixed", *sets, "--out", str(tmp_path / "fast")]) == 1
+
+
+def test_a_smoke_run_that_claims_nothing_keeps_its_rules_as_info():
+    _, checks, _ = run_scene(drag_fixed, {**SMALL, "compare_with_paper": False}, progress=False)
+    rules = [c for c in checks if c.check.startswith("run length")]
+    assert rules and not any(c.judged for c in rules)
+
+
+def test_contrast100_clump_has_the_papers_density_contrast():
+    from comparisons.drag import setup
+
+    p = drag_fixed.Params(clump_preparation="contrast100")
+    radius = setup.contrast100_radius_mpc(p)
+    assert radius == pytest.approx(0.0545, abs=0.0005)  # (3 M / (4 pi 100 rho_hot))^(1/3)
+    clump = setup.contrast100_clump(p)
+    r = np.linalg.norm(clump.position, axis=1)
+    assert clump.n == p.n_clump and r.max() < 1.05 * radius  # recentred on its centre of mass
+    mean_density = clump.mass.sum() / (4 / 3 * np.pi * radius ** 3)
+    rho_hot = p.hot_density_gcc / setup.UNITS.density_g_cm3
+    assert mean_density / rho_hot == pytest.approx(setup.DENSITY_CONTRAST, rel=1e-12)
+    # uniform: the half-mass radius of a uniform sphere is R / 2^(1/3); 10 % for 100 particles
+    assert np.median(r) == pytest.approx(radius / 2 ** (1 / 3), rel=0.1)
+    with pytest.raises(SceneError_or_value_error()):
+        resolve_params(drag_fixed, {"clump_preparation": "fluffy"})
+
+
+def SceneError_or_value_error():
+    from comparisons.harness.runner import SceneError
+
+    return SceneError
 
 
 def test_unknown_drag_parameter_is_refused():

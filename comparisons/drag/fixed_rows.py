@@ -105,6 +105,8 @@ def set1_rows(models, excess):
     for printed in (True, False):
         points = set1_points(models, excess, printed)
         a, a_err = fit_eq4(points)
+        if not np.isfinite(a_err):
+            break  # fewer than two set-1 models in eq. 4's range: no fit
         name = "set 1: coefficient a of R_eff/h_ij = a M^-1/2"
         error = float(np.hypot(a_err, paper.EQ4_COEFFICIENT.error))
         where = "Tittley+2001 eq. 4 (2.4 +- 0.2); combined error"

@@ -105,14 +105,17 @@ class Model:
 def models_of(runs):
     """[Model] from runs: grouped by physics_key, one run per seed (the longest travel), the
     default seed first."""
+    def preference(run):  # the longest run; between equals, a choice independent of names and order
+        return run.params["travel_mpc"], repr(sorted(run.rows.items()))
+
     grouped = {}
     for run in runs:
         seeds = grouped.setdefault(physics_key(run.params), {})
         best = seeds.get(run.seed)
-        if best is None or run.params["travel_mpc"] > best.params["travel_mpc"]:
+        if best is None or preference(run) > preference(best):
             seeds[run.seed] = run
     models = []
-    for key, seeds in grouped.items():
+    for key, seeds in sorted(grouped.items(), key=lambda item: repr(item[0])):
         realisations = [seeds[s] for s in sorted(seeds)]
         models.append(Model(dict(key), realisations))
     return models

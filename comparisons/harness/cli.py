@@ -140,6 +140,17 @@ def _compare(args):
     return EXIT_PASSED if passed else EXIT_FAILED
 
 
+def _compare_grid(args):
+    from .compare import compare, parse_axis
+
+    passed, out = compare(args.scene, [parse_axis(text) for text in args.vary or []],
+                          _parse_sets(args.set), args.out, overwrite=args.overwrite,
+                          force=args.force)
+    _out(f"comparison: {out / 'comparison.md'}  "
+         f"{'ALL PASSED' if passed else 'SOME CHECKS FAILED'}")
+    return EXIT_PASSED if passed else EXIT_FAILED
+
+
 def _benchmark(args):
     from ..common import cost as cost_module
     from .benchmark import GLASS_SIDE, main as benchmark
@@ -256,6 +267,23 @@ def build_parser():
     p.add_argument("--force", action="store_true",
                    help="run even if the estimated cost of a variant exceeds the limits")
     p.set_defaults(func=_compare)
+    p = command("compare", help="run one scene over a grid of parameter values",
+                description="Run SCENE at every point of the grid the --vary axes span (their "
+                            "product) and write DIR/comparison.csv (one row per check and "
+                            "point), comparison.md (checks x points, and the mean and standard "
+                            "error over a seed axis) and comparison.png.")
+    p.add_argument("--scene", required=True, help="scene name (see 'spf scenes')")
+    p.add_argument("--vary", action="append", metavar="KEY=V1,V2,...",
+                   help="an axis of the grid (repeatable); KEY1,KEY2=V1,V2 varies the keys "
+                        "together, e.g. --vary glass_seed,clump_seed=0,1,2")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a scene parameter at every point (repeatable)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="clear an output folder that holds another comparison's files first")
+    p.add_argument("--force", action="store_true",
+                   help="run even if the estimated cost of a point exceeds the limits")
+    p.set_defaults(func=_compare_grid)
     p = command("benchmark", help="time the engine's neighbour, density and force loops",
                 description="Time the neighbour search, density and force loops on a "
                             "tiled 16^3 glass (tiles^3 copies; 3 gives 110,592 particles) "

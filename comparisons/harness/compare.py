@@ -1,11 +1,21 @@
-"""``spf compare-symmetrisation``: one scene under several force symmetrisations, side by side.
+"""``spf compare``: one scene over a grid of parameter values, side by side.
 
-Runs the scene once per variant (``--set symmetrisation=VARIANT`` plus the user's overrides) and
-writes ``comparison.csv`` (one row per check and variant), ``comparison.md`` (checks as rows,
-variants as columns) and ``comparison.png`` (each check's measured value per variant, normalised
-to the first variant).
+``--vary KEY=V1,V2,...`` adds an axis; ``--vary KEY1,KEY2=V1,V2,...`` varies several keys
+together (each takes the same value), e.g. ``--vary glass_seed,clump_seed=0,1,2`` for the
+realisations. The grid is the product of the axes; every point runs once with the user's
+``--set`` overrides. Outputs, in DIR:
+
+- ``comparison.csv``: one row per check and grid point (the point's values as columns);
+- ``comparison.md``: checks as rows, grid points as columns; when an axis varies only seeds
+  (keys ending in ``seed``) the mean and standard error over it are added per point of the
+  other axes;
+- ``comparison.png``: each check's measured value per point, normalised to the first.
+
+``spf compare-symmetrisation`` is the one-axis case ``--vary symmetrisation=...``.
 """
 
+import itertools
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -14,30 +24,73 @@ import pandas as pd
 from spf.symmetrisation import SYMMETRISATIONS
 from spf.snapshot import git_revision
 
-from ..common.plotting import save_figure
-
 from ..common import cost
+from ..common.checks import all_passed
 from ..common.jsonio import write_atomic
+from ..common.plotting import save_figure
 from .outputs import RunFolder
 from .registry import get_scene
 from .runner import SceneError, estimate_cost, resolve_params, run_scene
 
 
-def compare_symmetrisations(scene_name, variants=None, overrides=None, out_dir=None,
-                            log=print, overwrite=False, force=True):
-    """Run the scene per variant; returns (out, passed) with passed True only if every judged
-    check of every variant passed. Everything is checked before the first run: the variants,
-    the overrides (per variant), each variant's cost (unless ``force``) and the output folder
-    (refused when it holds another comparison's files, unless ``overwrite``)."""
+@dataclass(frozen=True)
+class Axis:
+    keys: tuple
+    values: tuple
+
+    @property
+    def is_seed(self):
+        return all(key.endswith("seed") for key in self.keys)
+
+    @property
+    def label(self):
+        return ",".join(self.keys)
+
+
+def parse_axis(text):
+    """``KEY[,KEY...]=V1,V2,...`` -> Axis; a malformed axis is a SceneError naming it."""
+    if "=" not in text:
+        raise SceneError(f"--vary expects KEY=V1,V2,... (or KEY1,KEY2=V1,V2), got {text!r}")
+    keys, values = text.split("=", 1)
+    keys = tuple(k.strip() for k in keys.split(",") if k.strip())
+    values = tuple(v.strip() for v in values.split(",") if v.strip())
+    if not keys or not values:
+        raise SceneError(f"--vary {text!r} names no key or no value")
+    return Axis(keys, values)
+
+
+def grid(axes):
+    """[(point label, overrides)] over the product of the axes."""
+    points = []
+    for combination in itertools.product(*(axis.values for axis in axes)):
+        overrides, label = {}, []
+        for axis, value in zip(axes, combination):
+            overrides.update({key: value for key in axis.keys})
+            label.append(f"{axis.label}={value}")
+        points.append((" ".join(label) or "default", overrides))
+    return points
+
+
+def _folder(label):
+    return "".join(c if c.isalnum() or c in "._=-" else "_" for c in label)
+
+
+def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite=False,
+            force=True, owner="compare"):
+    """Run the grid; write comparison.csv, comparison.md and comparison.png. Returns
+    (every judged row passed, out folder). Everything is checked before the first run: the axes
+    against the overrides, every point's parameters and (unless ``force``) its cost, and the
+    output folder (refused when it holds another run's files, unless ``overwrite``)."""
     scene = get_scene(scene_name)
-    variants = list(variants or SYMMETRISATIONS)
-    bad = [v for v in variants if v not in SYMMETRISATIONS]
-    if bad:
-        raise SceneError(f"unknown symmetrisation(s) {bad}; valid: {', '.join(SYMMETRISATIONS)}")
     overrides = dict(overrides or {})
+    keys = [key for axis in axes for key in axis.keys]
+    clash = sorted(set(keys) & set(overrides)) or sorted({k for k in keys if keys.count(k) > 1})
+    if clash:
+        raise SceneError(f"parameter(s) {', '.join(clash)} appear in more than one --vary/--set")
+    points = grid(axes)
     refusals = []
-    for variant in variants:  # reject bad overrides before running anything
-        p = resolve_params(scene, {**overrides, "symmetrisation": variant})
+    for _, point in points:  # reject bad keys, values and costs before running anything
+        p = resolve_params(scene, {**overrides, **point})
         estimate = estimate_cost(scene, p)
         if estimate is not None and not force:
             refusals += [line for line in cost.refusals(estimate, scene.NAME)
@@ -45,55 +98,101 @@ def compare_symmetrisations(scene_name, variants=None, overrides=None, out_dir=N
     if refusals:
         raise SceneError(refusals)
     out = Path(out_dir or Path("runs") / f"compare_{scene_name}")
-    rows, walls, verdicts = [], {}, []
-    with RunFolder(out, {"scene": scene.NAME, "case": "compare-symmetrisation"},
+    rows, walls, ok = [], {}, True
+    with RunFolder(out, {"scene": scene.NAME, "case": owner},
                    "clear" if overwrite else "refuse") as folder:
-        for variant in variants:
-            log(f"[spf compare] {scene_name} with {variant} symmetrisation ...")
-            folder.log(f"{scene_name} with {variant} symmetrisation")
-            _, checks, summary = run_scene(scene, {**overrides, "symmetrisation": variant},
-                                           out / variant, case=variant, write_snapshots=False)
-            walls[variant] = summary["wall_s"]
-            verdicts.append(summary["passed"])
+        for label, point in points:
+            log(f"[spf compare] {scene_name} {label} ...")
+            folder.log(f"{scene_name} {label}")
+            _, checks, summary = run_scene(scene, {**overrides, **point}, out / _folder(label),
+                                           case=label, write_snapshots=False)
+            walls[label] = summary["wall_s"]
+            ok = ok and all_passed(checks)
             for c in checks:
-                rows.append({"variant": variant, **c.row()})
-        table = pd.DataFrame(rows)
-        write_atomic(out / "comparison.csv", table.to_csv(index=False))
-        wide = table.pivot_table(index="check", columns="variant", values="measured",
-                                 aggfunc="first", sort=False)[variants]
-        passed = all(v is not False for v in verdicts)
-        lines = [f"# {scene_name}: symmetrisation comparison", "",
-                 f"- git revision: `{git_revision()}`",
-                 f"- overrides: {overrides or 'none'}",
-                 "- wall time per variant [s]: " + ", ".join(f"{v} {walls[v]:.1f}"
-                                                            for v in variants),
-                 f"- verdict: {'every judged check passed' if passed else 'some checks FAILED'}"
-                 " (per variant: " + ", ".join(
-                     f"{v} {dict(zip((True, False, None), ('PASS', 'FAIL', 'INFO')))[s]}"
-                     for v, s in zip(variants, verdicts)) + ")",
-                 "", "| check | " + " | ".join(variants) + " |",
-                 "|---|" + "---|" * len(variants)]
-        for check, values in wide.iterrows():
-            lines.append(f"| {check} | " + " | ".join(f"{x:.5g}" for x in values) + " |")
-        lines += ["", "![comparison](comparison.png)", ""]
-        write_atomic(out / "comparison.md", "\n".join(lines))
-        _figure(wide, variants, out / "comparison.png", scene_name)
+                rows.append({"point": label, **point, **c.row()})
+        _write(rows, points, axes, walls, ok, overrides, out, scene_name)
+    return ok, out
+
+
+def _write(rows, points, axes, walls, ok, overrides, out, scene_name):
+    table = pd.DataFrame(rows)
+    write_atomic(out / "comparison.csv", table.to_csv(index=False))
+    labels = [label for label, _ in points]
+    wide = table.pivot_table(index="check", columns="point", values="measured",
+                             aggfunc="first", sort=False)[labels]
+    status = table.pivot_table(index="check", columns="point", values="passed",
+                               aggfunc="first", sort=False, dropna=False).reindex(
+                                   index=wide.index, columns=labels)
+    lines = [f"# {scene_name}: comparison over {', '.join(a.label for a in axes) or 'nothing'}",
+             "", f"- git revision: `{git_revision()}`",
+             f"- overrides: {overrides or 'none'}",
+             "- wall time per point [s]: " + ", ".join(f"{k} {v:.1f}" for k, v in walls.items()),
+             f"- verdict: {'every judged check passed' if ok else 'some checks FAILED'}",
+             "", "| check | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
+    for check, values in wide.iterrows():
+        cells = []
+        for label, value in zip(labels, values):
+            verdict = status.loc[check, label]
+            mark = "" if verdict is None or verdict != verdict else (
+                " PASS" if verdict else " **FAIL**")
+            cells.append(f"{value:.5g}{mark}")
+        lines.append(f"| {check} | " + " | ".join(cells) + " |")
+    lines += _seed_summary(table, axes)
+    lines += ["", "![comparison](comparison.png)", ""]
+    write_atomic(out / "comparison.md", "\n".join(lines))
+    _figure(wide, labels, out / "comparison.png", scene_name)
+
+
+def _seed_summary(table, axes):
+    """Mean and standard error over the seed axis, per point of the other axes."""
+    seeds = [axis for axis in axes if axis.is_seed]
+    if len(seeds) != 1 or len(seeds[0].values) < 2:
+        return []
+    others = [key for axis in axes if not axis.is_seed for key in axis.keys]
+    key = seeds[0].keys[0]
+    groups = table.groupby(others, sort=False) if others else [((), table)]
+    lines = ["", f"## Over the realisations ({seeds[0].label} = {', '.join(seeds[0].values)})",
+             ""]
+    for values, group in groups:
+        values = values if isinstance(values, tuple) else (values,)
+        title = ", ".join(f"{k}={v}" for k, v in zip(others, values)) or "all"
+        lines += [f"### {title}", "", "| check | mean | standard error | n |", "|---|---|---|---|"]
+        for check, rows in group.groupby("check", sort=False):
+            measured = rows.drop_duplicates(key)["measured"].to_numpy(dtype=float)
+            error = (np.std(measured, ddof=1) / np.sqrt(len(measured)) if len(measured) > 1
+                     else float("nan"))
+            lines.append(f"| {check} | {np.mean(measured):.5g} | {error:.3g} | {len(measured)} |")
+        lines.append("")
+    return lines
+
+
+def compare_symmetrisations(scene_name, variants=None, overrides=None, out_dir=None,
+                            log=print, overwrite=False, force=True):
+    """The one-axis comparison over force symmetrisations (``spf compare-symmetrisation``):
+    (out, passed), passed True only if every judged check of every variant passed."""
+    variants = list(variants or SYMMETRISATIONS)
+    bad = [v for v in variants if v not in SYMMETRISATIONS]
+    if bad:
+        raise SceneError(f"unknown symmetrisation(s) {bad}; valid: {', '.join(SYMMETRISATIONS)}")
+    passed, out = compare(scene_name, [Axis(("symmetrisation",), tuple(variants))], overrides,
+                          out_dir or Path("runs") / f"compare_{scene_name}", log, overwrite,
+                          force, owner="compare-symmetrisation")
     return out, passed
 
 
-def _figure(wide, variants, path, scene_name):
+def _figure(wide, labels, path, scene_name):
     import matplotlib.pyplot as plt
 
-    finite = wide[wide[variants[0]].apply(lambda x: np.isfinite(x) and x != 0)]
+    finite = wide[wide[labels[0]].apply(lambda x: np.isfinite(x) and x != 0)]
     fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(finite) + 2), 4.5))
-    width = 0.8 / len(variants)
+    width = 0.8 / len(labels)
     x = np.arange(len(finite))
-    for k, variant in enumerate(variants):
-        ax.bar(x + k * width, finite[variant] / finite[variants[0]], width, label=variant)
+    for k, label in enumerate(labels):
+        ax.bar(x + k * width, finite[label] / finite[labels[0]], width, label=label)
     ax.set_xticks(x + 0.4 - width / 2, finite.index, rotation=30, ha="right", fontsize=8)
     ax.axhline(1.0, color="0.5", lw=0.8)
-    ax.set(ylabel=f"measured / {variants[0]}", title=f"{scene_name}: symmetrisations")
-    ax.legend(fontsize=8)
+    ax.set(ylabel=f"measured / {labels[0]}", title=f"{scene_name}: comparison")
+    ax.legend(fontsize=7)
     fig.text(0.01, 0.005, f"spf {git_revision()}", fontsize=7, color="0.35")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     save_figure(fig, path)

@@ -27,6 +27,10 @@ from ..drag import stats
 
 NAME = "drag_fixed"
 DESCRIPTION = "cold clump held at constant velocity in the hot periodic medium (paper sets 1, 5, 6)"
+# Bumped when metrics() gains rows, so that spf verify flags stored runs that lack them.
+# 2: the printed a0 is primary ("R_eff" is its inversion); remoras by residence and co-motion;
+#    the stacked shell; the clump's state; the run-length rules.
+METRICS_VERSION = 2
 
 
 @dataclass(frozen=True)
