@@ -4,7 +4,6 @@ budget of the constant-velocity constraint. The checks across cases: tests/test_
 import numpy as np
 
 from comparisons.drag import analysis
-from comparisons.drag import setup
 from spf.integrator import run
 from spf.particles import Box, Particles
 from spf.physics import Conservation, ConstantVelocity, GroupForce, Hydro

@@ -17,7 +17,8 @@ def summary(scene, case, overrides, values):
     """A stored-run summary as spf verify hands it over: resolved parameters and check rows."""
     p = scene.Params(**overrides)
     rows = [{"check": name, "measured": value[0] if isinstance(value, tuple) else value,
-             "tolerance": value[1] if isinstance(value, tuple) else float("nan"), "kind": "info"}
+             "tolerance": value[1] if isinstance(value, tuple) else float("nan"), "kind": "info",
+             "expected": float("nan"), "units": "", "reference": "", "case": case}
             for name, value in values.items()]
     return {"case": case, "parameters": dataclasses.asdict(p), "overrides": overrides,
             "checks": rows}
@@ -217,3 +218,22 @@ def test_ablation_cases_span_settings_models_and_realisations():
 def test_other_seeds_are_realisations_not_judged_cases():
     assert setup.case_is_judged({"velocity_kms": 161.0})
     assert not setup.case_is_judged({"glass_seed": 1, "clump_seed": 1})
+
+
+def test_discussion_is_generated_from_the_rows_and_follows_the_verdicts():
+    from comparisons.common.checks import from_row
+
+    def discussion(kernel):
+        summaries = [set5(name, drag * (1 + 0.05 * (seed - 1)) * 1e35, seed)
+                     for name, drag in (("kernel", kernel), ("arithmetic", 7.0),
+                                        ("harmonic", 6.0)) for seed in (0, 1, 2)]
+        rows = [from_row(r) for s in summaries for r in s["checks"]]
+        return drag_fixed.discussion(summaries, rows + drag_fixed.tier_checks(summaries))
+
+    near = discussion(14.4)  # kernel / harmonic = 2.4: the paper's ratio
+    far = discussion(7.2)  # 1.2
+    assert "Kernel over harmonic is 2.4 against the paper's 2.4, within 20% (PASS)" in near
+    assert "Kernel over harmonic is 1.2 against the paper's 2.4, outside 20% (FAIL)" in far
+    assert "    " not in near  # plain paragraphs: no indented (code) blocks in markdown
+    assert drag_fixed.discussion([], []) == ""  # a tier that ran none of its cases
+    assert drag_decelerating.discussion([], []) == ""

@@ -125,6 +125,12 @@ DECELERATING_CLAIMS = (
 )
 
 
+def claiming(all_runs):
+    """The runs that claim paper measurements (a smoke run with compare_with_paper off feeds
+    no comparison across cases)."""
+    return [run for run in all_runs if run.params.get("compare_with_paper", True)]
+
+
 def ablation_name(setting, check):
     return f"ablation [{cases.setting_label(dict(setting))}]: {check}"
 
@@ -140,7 +146,7 @@ def tier_rows(summaries, params_class, paper_rows, claims):
     """The paper rows at the default setting, and for every other setting the claims' rows,
     named ablation_name(setting, check)."""
     axes = tuple(cases.ABLATION_AXES)
-    models = runs.models_of(runs.runs_from(summaries, params_class))
+    models = runs.models_of(claiming(runs.runs_from(summaries, params_class)))
     by_setting, default = _by_setting(models, params_class, axes)
     rows = paper_rows(by_setting.get(default, []), params_class, axes)
     wanted = {claim.check for claim in claims}
@@ -162,7 +168,7 @@ class Cell:
 def matrix(summaries, params_class, paper_rows, claims, scatter_of):
     """[Cell] for every claim x setting present in the runs."""
     axes = tuple(cases.ABLATION_AXES)
-    models = runs.models_of(runs.runs_from(summaries, params_class))
+    models = runs.models_of(claiming(runs.runs_from(summaries, params_class)))
     by_setting, default = _by_setting(models, params_class, axes)
     order = sorted(by_setting, key=lambda s: (s != default, s))
     cells = []

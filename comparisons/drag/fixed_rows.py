@@ -178,8 +178,8 @@ def set5_rows(variants, scatter, prefix=""):
         return checks.Check(name, float(measured), float(expected), tolerance, units, where,
                             kind)
 
-    for top, bottom in zip(("kernel", "arithmetic", "geometric"),
-                           ("arithmetic", "geometric", "harmonic")):
+    for top, bottom in (("kernel", "arithmetic"), ("arithmetic", "geometric"),
+                        ("geometric", "harmonic"), ("arithmetic", "harmonic")):
         if {top, bottom} <= set(means):
             rows.append(checks.info(f"{label}: (F_{top} - F_{bottom}) / its standard error",
                                     sigmas(top, bottom), "", "significance of the order"))

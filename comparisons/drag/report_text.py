@@ -146,11 +146,10 @@ def fixed_discussion(summaries, rows):
                      f"{_within(ratio)} {fixed_rows.RATIO_RELATIVE_TOLERANCE:.0%} "
                      f"({_verdict(ratio)}).")
         if order:
-            steps = [tier.get(f"{label}: (F_{t} - F_{b}) / its standard error")
-                     for t, b in (("kernel", "arithmetic"), ("arithmetic", "geometric"),
-                                  ("geometric", "harmonic"))]
-            resolved = ", ".join(f"{s.check.split(': ')[1].split(' / ')[0]} = "
-                                 f"{_g(s.measured, 2)} standard errors" for s in steps if s)
+            steps = [(t, b, tier.get(f"{label}: (F_{t} - F_{b}) / its standard error"))
+                     for t, b in (("kernel", "arithmetic"), ("arithmetic", "harmonic"))]
+            resolved = ", ".join(f"{t} - {b} = {_g(s.measured, 2)} standard errors"
+                                 for t, b, s in steps if s)
             text += (" The order kernel > arithmetic > harmonic is "
                      + ("resolved" if order.passed else "not resolved")
                      + f" ({_verdict(order)}; {resolved}).")

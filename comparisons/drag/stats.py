@@ -80,8 +80,12 @@ def excess_scatter(scatter, block):
 
 
 def significance(a, a_error, b, b_error):
-    """(a - b) in standard errors of the difference."""
-    return (a - b) / float(np.hypot(a_error, b_error))
+    """(a - b) in standard errors of the difference (+-inf for a difference without error,
+    nan for none)."""
+    error = float(np.hypot(a_error, b_error))
+    if error > 0:
+        return (a - b) / error
+    return float("nan") if a == b else float(np.copysign(np.inf, a - b))
 
 
 def fit_power_law_coefficient(x, y, error, exponent):

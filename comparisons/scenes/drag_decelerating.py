@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from reference import drag as drag_law
-from reference import tittley2001 as paper
 
 from ..common import checks
 from ..common.parameters import parameter
