@@ -8,6 +8,7 @@ import numpy as np
 
 from reference import tittley2001 as paper
 
+from ..common import checks
 from . import ablation
 from . import cases
 from . import decelerating_rows
@@ -20,8 +21,13 @@ PRIMARY = f"T = {cases.PRIMARY_T:.0e} K"
 ALT = f"T = {cases.ALTERNATIVE_T:.0e} K"
 
 
+def _checks(rows):
+    """Rows as Checks (spf verify hands over result rows as dicts)."""
+    return [r if isinstance(r, checks.Check) else checks.from_row(r) for r in rows]
+
+
 def _tier(rows):
-    return {r.check: r for r in rows if r.case in ("", "tier")}
+    return {r.check: r for r in _checks(rows) if r.case in ("", "tier")}
 
 
 def _g(x, digits=3):
@@ -65,7 +71,7 @@ def _criteria():
 
 
 def _run_length(rows):
-    rules = [r for r in rows if r.check.startswith("run length") and r.judged]
+    rules = [r for r in _checks(rows) if r.check.startswith("run length") and r.judged]
     if not rules:
         return ""
     failed = [r for r in rules if not r.passed]
