@@ -237,3 +237,29 @@ def test_discussion_is_generated_from_the_rows_and_follows_the_verdicts():
     assert "    " not in near  # plain paragraphs: no indented (code) blocks in markdown
     assert drag_fixed.discussion([], []) == ""  # a tier that ran none of its cases
     assert drag_decelerating.discussion([], []) == ""
+
+
+@pytest.mark.slow
+def test_ablation_tier_through_spf_verify(tmp_path, monkeypatch):
+    """The ablation tier end to end on small models: two settings x two realisations, the
+    matrix in the report and the ablation rows in results.csv."""
+    import pandas as pd
+
+    from comparisons.harness.verify import verify
+
+    @dataclasses.dataclass(frozen=True)
+    class Small(drag_decelerating.Params):  # the paper's models, 7x smaller
+        n_hot: int = 2000
+        n_clump: int = 20
+        travel_mpc: float = 0.3
+
+    tiers = {"ablation": {f"{prep} {seed}": {**seeded(MACH3, seed), "clump_preparation": prep}
+                          for prep in setup.CLUMP_PREPARATIONS for seed in (0, 1)}}
+    monkeypatch.setattr(drag_decelerating, "Params", Small)
+    monkeypatch.setattr(drag_decelerating, "TIERS", tiers)
+    outcome = verify("ablation", only=["drag_decelerating"], out_dir=tmp_path / "report",
+                     log=lambda *_: None)
+    results = pd.read_csv(outcome.out / "results.csv")
+    assert results["check"].str.startswith("ablation [clump_preparation=contrast100]").any()
+    report = (outcome.out / "report.md").read_text()
+    assert "Ablation matrix (decelerating)" in report

@@ -209,6 +209,9 @@ def matrix_markdown(cells, default):
             if cell.check is None:
                 row.append("not run")
                 continue
+            if not np.isfinite(cell.check.measured):
+                row.append(f"not measured, {cell.check.status()}")
+                continue
             error = f" +- {cell.error:.2g}" if np.isfinite(cell.error) else ""
             row.append(f"{cell.check.measured:.3g}{error}, {cell.check.status()}")
         lines.append("| " + " | ".join(row) + " |")

@@ -105,7 +105,7 @@ def _ablation_conclusions(rows, claims):
             never.append(claim.label)
     if never:
         lines.append("No setting tried reproduces: " + "; ".join(never) + ".")
-    return "Ablation (one option changed at a time, three realisations each). " + " ".join(lines)
+    return "Ablation (one option changed at a time from the defaults). " + " ".join(lines)
 
 
 def fixed_discussion(summaries, rows):
@@ -175,8 +175,9 @@ def fixed_discussion(summaries, rows):
     counts = [r for name, r in tier.items() if name.startswith("remoras at Mach 0.33 (fixed")]
     if counts:
         listed = "; ".join(f"{r.check.split('(fixed velocity, ')[1].split(')')[0]}: "
-                           f"{_g(10 ** r.measured if np.isfinite(r.measured) else np.nan)} "
-                           f"({_verdict(r)})" for r in counts)
+                           + (f"{_g(10 ** r.measured)}" if np.isfinite(r.measured) else
+                              "not counted (no remora window)") + f" ({_verdict(r)})"
+                           for r in counts)
         parts.append(f"Remoras about the fixed-velocity Mach 1/3 clumps (sec. 5.2.1, by the "
                      f"criterion of DragParams): mean counts {listed}, against the 44 of the "
                      "paper's decelerating run within a factor "
@@ -244,17 +245,26 @@ def decelerating_discussion(summaries, rows):
         instant = tier.get("remoras at Mach 1/3: instantaneous count (one sample)")
         shell = tier.get("correlation shell at Mach 1/3: log10 of the overabundance")
         excess = tier.get("correlation shell at Mach 1/3: excess over its block error")
-        counts = ", ".join(f"{c:.0f}" for c in m.values("remoras"))
-        text = (f"Remoras and the shell (sec. 5.2.1, Figs. 5-6). By the criterion of DragParams "
-                f"(resident within 3 h_ij over the clump's last residence diameter of travel, "
-                f"moving less than half as far relative to it as it moved) the Mach 1/3 runs "
-                f"hold {counts} remoras ({_verdict(count)} against 44 within a factor "
-                f"{fixed_rows.REMORA_COUNT_FACTOR:g})")
+        values = m.values("remoras")
+        criterion = ("By the criterion of DragParams (resident within 3 h_ij over the clump's "
+                     "last residence diameter of travel, moving less than half as far relative "
+                     "to it as it moved) ")
+        if np.all(np.isfinite(values)):
+            counts = ", ".join(f"{c:.0f}" for c in values)
+            text = (f"Remoras and the shell (sec. 5.2.1, Figs. 5-6). {criterion}the "
+                    f"{m.n} Mach 1/3 runs hold {counts} remoras ({_verdict(count)} against 44 "
+                    f"within a factor {fixed_rows.REMORA_COUNT_FACTOR:g})")
+        else:
+            missing = int(np.sum(~np.isfinite(values)))
+            text = (f"Remoras and the shell (sec. 5.2.1, Figs. 5-6). {criterion}the remoras "
+                    f"cannot be counted in {missing} of the {m.n} Mach 1/3 runs: the clump did "
+                    "not travel one residence diameter after the transient, so there is no "
+                    f"window ({_verdict(count)})")
         if instant:
             text += (f"; {_g(instant.measured, 2)} pass the instantaneous criterion at the last "
                      "sample alone")
         text += "."
-        if shell:
+        if shell and np.isfinite(shell.measured):
             peak = 10 ** shell.measured
             text += (f" The correlation of hot particles about the clump, stacked over the "
                      f"window's samples, peaks at 1 + xi = {_g(peak)} (paper 100, "

@@ -223,7 +223,8 @@ def contrast100_clump(p):
     option is to isolate. So it starts at contrast 100 and evolves freely under gravity and
     pressure in the run; every run records its radius and density at the start and the end."""
     n = p.n_clump * p.number_density_factor
-    glass, _ = cached_glass(n_particles=max(13000, 40 * n), seed=p.clump_seed)
+    # the medium's own glass (cached for the run anyway), if it holds the sphere 40 times over
+    glass, _ = cached_glass(n_particles=max(hot_particle_count(p), 40 * n), seed=p.clump_seed)
     d = glass.position - 0.5
     d -= np.round(d)
     r = np.sqrt(np.einsum("ij,ij->i", d, d))
