@@ -11,6 +11,7 @@ from comparisons.drag import ablation, cases, decelerating_rows, fixed_rows, run
 from comparisons.drag.run_checks import ALTERNATIVE
 from comparisons.scenes import drag_decelerating, drag_fixed
 from reference import drag as drag_law
+from spf.symmetrisation import SYMMETRISATIONS
 
 
 def summary(scene, case, overrides, values):
@@ -79,7 +80,7 @@ def test_renaming_cases_changes_no_row():
     another order) give the same rows, row for row."""
     rng = np.random.default_rng(0)
     summaries = []
-    for name in ("kernel", "arithmetic", "harmonic", "geometric"):
+    for name in SYMMETRISATIONS:
         for seed in setup.REALISATION_SEEDS:
             summaries.append(set5(name, rng.uniform(5, 10) * 1e35, seed))
     for temperature, machs in cases.SET1_MACHS.items():

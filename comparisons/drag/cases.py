@@ -93,6 +93,9 @@ def decelerating_full_cases(params_class):
             base = {"temperature_k": temperature, "velocity_kms": v}
             cases[f"set2 M={label} n x{factor}"] = {**base, "number_density_factor": factor}
             cases[f"set3 M={label} rho x{factor}"] = {**base, "mass_density_factor": factor}
+    # The open question whether the remoras follow the density estimate (gather vs symmetrised)
+    # joins here once spf.physics.Hydro has density_estimate: the x1 Mach 1/3 model in three
+    # realisations with {"density_estimate": "gather"}.
     for factor in (1, 2, 5):
         for label, temperature, v in SET2_MODELS:
             cases[f"set3 geometric M={label} rho x{factor}"] = {

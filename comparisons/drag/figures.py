@@ -88,7 +88,7 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
         ax.errorbar(stacked.radius / setup.KPC, stacked.one_plus_xi, stacked.error, fmt="-",
                     color="C3", lw=1.2, elinewidth=0.6,
                     label=f"hot about clump, {stacked.samples} samples stacked")
-    ax.axvline(2 * (h_clump + h_hot) / 2 / setup.KPC, color="0.5", lw=0.8,
+    ax.axvline(2 * (h_clump + h_hot) / 2 / setup.KPC, color="k", ls=":", lw=0.8,
                label="2 h_ij (arithmetic)")
     ax.set(xlabel="r [kpc]", ylabel="1 + xi(r)", title="(6) correlation function")
     ax.legend(fontsize=8)
@@ -99,9 +99,10 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
     elif track is not None and len(track["time"]) and track["position"].shape[1] > 0:
         _grazer_panels(axes[1], track, motion, p)
     else:
-        for ax in axes[1]:
-            ax.text(0.5, 0.5, "no tracked particles in this run", ha="center",
-                    transform=ax.transAxes)
+        remora_panel(axes[1, 0], result, p, h_clump, h_hot)
+        for ax in axes[1, 1:]:
+            ax.text(0.5, 0.5, "no tracked particles in this run (figs 7-9: track_grazers)",
+                    ha="center", transform=ax.transAxes)
             ax.set_axis_off()
     stamp_figure(fig, result, specs)
     path = Path(out_dir) / name
