@@ -208,7 +208,10 @@ def test_ablation_rows_and_matrix_follow_the_settings():
 
 def test_ablation_cases_span_settings_models_and_realisations():
     n_settings = len(cases.settings())
-    assert n_settings == 1 + sum(len(v) - 1 for v in cases.ABLATION_AXES.values())
+    assert n_settings == 1 + sum(len(v) - 1 for v in cases.ABLATION_AXES.values()) + len(
+        cases.ABLATION_COMBINATIONS)
+    both = cases.settings({"a": (1, 2, 3), "b": ("x", "y")}, combinations=({"a": 2, "b": "y"},))
+    assert both == [{}, {"a": 2}, {"a": 3}, {"b": "y"}, {"a": 2, "b": "y"}]
     fixed = drag_fixed.TIERS["ablation"]
     assert len(fixed) == n_settings * len(cases.FIXED_CLAIM_MODELS) * len(
         setup.REALISATION_SEEDS)

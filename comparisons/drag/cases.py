@@ -20,6 +20,9 @@ from . import setup
 ABLATION_AXES = {
     "clump_preparation": setup.CLUMP_PREPARATIONS,
 }
+# Settings that change several axes at once, tried beside the one-at-a-time settings (e.g. the
+# combination the one-at-a-time matrix points to): ({key: value, ...}, ...).
+ABLATION_COMBINATIONS = ()
 
 PRIMARY_T, ALTERNATIVE_T = 1e8, 1e7  # set 5 and set 6: the printed reading's medium, and the
 # alternative reading's (docs/design.md, "Drag law")
@@ -116,13 +119,15 @@ FIXED_CLAIM_MODELS = {
 DECELERATING_CLAIM_MODELS = {"M=1/3 x1": {"temperature_k": 1e8, "velocity_kms": 500.0}}
 
 
-def settings(axes=None):
-    """The ablation's settings: the defaults, then each other value of one axis at a time."""
+def settings(axes=None, combinations=None):
+    """The ablation's settings: the defaults, each other value of one axis at a time, then the
+    combinations."""
     axes = ABLATION_AXES if axes is None else axes
     out = [{}]
     for key, values in axes.items():
         out += [{key: value} for value in values[1:]]
-    return out
+    return out + [dict(c) for c in (ABLATION_COMBINATIONS if combinations is None
+                                    else combinations)]
 
 
 def setting_label(setting):

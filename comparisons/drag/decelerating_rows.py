@@ -205,6 +205,11 @@ def remora_and_shell_rows(models):
     rows.append(checks.info("correlation shell at Mach 1/3: excess over its block error",
                             float(np.mean((peaks - 1.0) / errors)), "standard errors",
                             f"(1 + xi - 1) / block error at the peak; {where}"))
+    rows.append(checks.info("correlation shell at Mach 1/3: a shell of the paper's height in "
+                            "block errors", float(np.mean(
+                                (paper.SHELL_OVERABUNDANCE.value - 1.0) / errors)),
+                            "standard errors", "(100 - 1) / the stacked peak's block error: "
+                            "how far above noise the paper's shell would stand here"))
     radius = third.mean("correlation shell: radius / 2 h_ij")
     cite = (f"Tittley+2001 {paper.SHELL_RADIUS.citation}: 'just beyond 2h_ij' (the printed 70 "
             f"kpc is h_ij: {third.mean('correlation shell: radius'):.0f} kpc here); {where}")

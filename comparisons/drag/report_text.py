@@ -271,6 +271,12 @@ def decelerating_discussion(summaries, rows):
                      f"{_verdict(shell)})")
             if excess:
                 text += f", {_g(excess.measured, 2)} block errors above 1"
+            height = tier.get("correlation shell at Mach 1/3: a shell of the paper's height in "
+                              "block errors")
+            if height and np.isfinite(height.measured):
+                text += (f"; a shell of the paper's height would stand "
+                         f"{_g(height.measured, 2)} block errors above 1, so the stack tells "
+                         "it from noise")
             text += "."
         text += _poisson_sentence(m)
         parts.append(text)
