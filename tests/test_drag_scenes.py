@@ -57,8 +57,9 @@ def test_a_run_too_short_to_measure_fails_its_run_length_rules(tmp_path):
 
     fast = {**SMALL, "velocity_kms": 100000.0, "travel_mpc": 0.1}
     _, checks, summary = run_scene(drag_fixed, fast, progress=False)
-    rules = [c for c in checks if c.check.startswith("run length")]
-    assert len(rules) == 4 and all(c.judged and not c.passed for c in rules)
+    rules = [c for c in checks if c.check.startswith("run length") and c.judged]
+    # steps, travel and the autocorrelation rule; the remora window is judged at Mach 1/3 only
+    assert len(rules) == 3 and not any(c.passed for c in rules)
     assert summary["passed"] is False
     sets = [f"--set={key}={value}" for key, value in fast.items()]
     assert main(["run", "drag_fixed", *sets, "--out", str(tmp_path / "fast")]) == 1

@@ -95,6 +95,9 @@ def _ablation_conclusions(rows, claims):
     never = []
     for claim in claims:
         default = tier.get(claim.check)
+        tried = [r for s in settings if (r := tier.get(f"{s}: {claim.check}")) is not None]
+        if default is None and not tried:
+            continue  # the claim's models did not run
         passing = [s for s in settings
                    if (r := tier.get(f"{s}: {claim.check}")) is not None and r.passed]
         if default is not None and default.passed:
@@ -105,6 +108,8 @@ def _ablation_conclusions(rows, claims):
             never.append(claim.label)
     if never:
         lines.append("No setting tried reproduces: " + "; ".join(never) + ".")
+    if not lines:
+        return ""
     return "Ablation (one option changed at a time from the defaults). " + " ".join(lines)
 
 

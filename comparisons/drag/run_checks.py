@@ -155,9 +155,11 @@ def clump_state_rows(result, p):
     ]
 
 
-def run_length_rows(claims, steps, travel_mpc, h_ij_mpc, window_samples, tau_int=None):
+def run_length_rows(claims, steps, travel_mpc, h_ij_mpc, window_samples, tau_int=None,
+                    remoras_claimed=True):
     """The too-short rules of the module docstring as checks (info when the run claims no
-    paper measurement, e.g. the quick tier's smoke run)."""
+    paper measurement, e.g. the quick tier's smoke run; the remora window's rule info when the
+    run's remoras are not judged, e.g. the x2 and x5 models)."""
     rows = [checks.lower_bound("run length: steps after the transient", steps,
                                MIN_STEPS_AFTER_TRANSIENT, "steps",
                                f"{MIN_STEPS_AFTER_TRANSIENT // stats.BLOCKS} per block of "
@@ -177,6 +179,8 @@ def run_length_rows(claims, steps, travel_mpc, h_ij_mpc, window_samples, tau_int
             MIN_BLOCK_OVER_AUTOCORRELATION, "",
             f"block error biased low by <= 50 %; tau_int = {tau_int:.3g} steps (nan: the "
             "series is too short to estimate it): comparisons.drag.run_checks"))
-    if claims:
-        return rows
-    return [checks.unjudged(row, "this run claims no paper measurement") for row in rows]
+    if not claims:
+        return [checks.unjudged(row, "this run claims no paper measurement") for row in rows]
+    if not remoras_claimed:
+        rows[2] = checks.unjudged(rows[2], "this run's remoras are not judged")
+    return rows

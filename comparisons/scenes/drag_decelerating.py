@@ -142,7 +142,9 @@ def metrics(result, p):
         *run_checks.run_length_rows(True, s["steps_after_transient"],
                                     s["travel_after_transient_mpc"],
                                     run_checks.arithmetic_h_ij(s["h_clump_mpc"], s["h_hot_mpc"]),
-                                    remora["window_samples"]),
+                                    remora["window_samples"],
+                                    remoras_claimed=(p.number_density_factor == 1
+                                                     and p.mass_density_factor == 1)),
     ]
     h = {name: s[f"{name}_mpc"] for name in ("h_clump", "h_hot", "h_ij")}
     for row in table_rows(p):

@@ -22,6 +22,7 @@ from ..common.parameters import parameter
 from ..drag import analysis
 from ..drag import cases
 from ..drag import run_checks
+from ..drag import runs
 from ..drag import setup
 from ..drag import stats
 
@@ -128,7 +129,8 @@ def metrics(result, p):
         *run_checks.clump_state_rows(result, p),
         *run_checks.run_length_rows(p.compare_with_paper, s["steps_after_transient"],
                                     s["travel_after_transient_mpc"], arithmetic,
-                                    remora["window_samples"], s["tau_int_steps"]),
+                                    remora["window_samples"], s["tau_int_steps"],
+                                    remoras_claimed=abs(np.log(3.0 * s["mach"])) <= runs.MACH_MATCH),
     ]
 
 
