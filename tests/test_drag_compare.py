@@ -24,14 +24,18 @@ def test_axes_and_grid():
 
 def test_compare_runs_the_grid_writes_its_files_and_exits_1_on_a_failed_row(tmp_path):
     out = tmp_path / "cmp"
-    # a glass of 6^3 particles barely relaxed (t_end 0.05) fails its density-scatter check
-    code = main(["compare", "--scene", "glass", "--vary", "n_per_side=6,7", "--vary",
-                 "seed=0,1", "--set", "t_end=0.05", "--out", str(out)])
+    # a glass barely relaxed (t_end 0.02) fails its density-scatter check
+    code = main(["compare", "--scene", "glass", "--vary", "n_per_side=8,9", "--vary",
+                 "seed=0,1", "--set", "t_end=0.02", "--set", "n_sph=32", "--out", str(out)])
     assert code == 1
     table = pd.read_csv(out / "comparison.csv")
-    assert set(table["point"]) == {f"n_per_side={n} seed={s}" for n in (6, 7) for s in (0, 1)}
+    assert set(table["point"]) == {f"n_per_side={n} seed={s}" for n in (8, 9) for s in (0, 1)}
     text = (out / "comparison.md").read_text()
     assert "## Over the realisations (seed = 0, 1)" in text and "**FAIL**" in text
+    assert "some checks FAILED" in text
+    # the folder now belongs to this comparison: another one is refused unless --overwrite
+    assert main(["compare", "--scene", "glass", "--vary", "seed=0", "--set", "n_per_side=8",
+                 "--out", str(out)]) == 2
     assert (out / "comparison.png").exists()
     # a malformed axis is a usage error (exit 2) before anything runs
     assert main(["compare", "--scene", "glass", "--vary", "seed", "--out",
