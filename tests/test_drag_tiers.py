@@ -137,8 +137,10 @@ def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
                  for k, r in enumerate((0.18, 0.20, 0.22))]
     summaries.append(deceleration("x2", {**MACH1, "number_density_factor": 2}, 0.15))
     rows = drag_decelerating.tier_checks(summaries)
-    x1 = [r for r in rows if r.check.startswith("R_eff [Mpc] vs Table")]
-    assert len(x1) == 2  # Tables 1 and 2, once each, not once per realisation; x2 has one run
+    x1 = [r for r in rows if r.check.startswith("R_eff [Mpc] vs Table") and r.check.endswith("x1")]
+    assert len(x1) == 2  # Tables 1 and 2, once each, not once per realisation
+    x2 = [r for r in rows if r.check.startswith("R_eff [Mpc] vs Table") and r.check.endswith("x2")]
+    assert len(x2) == 1 and "one realisation" in x2[0].reference  # judged here, not per run
     table2 = next(r for r in x1 if "Table 2" in r.check)
     assert table2.measured == pytest.approx(0.20)
     scatter = 0.1  # deviations -0.1, 0, +0.1 over 2 degrees of freedom

@@ -121,7 +121,7 @@ DECELERATING_CLAIMS = (
     Claim("correlation shell at Mach 1/3: log10 overabundance (paper 2)",
           "correlation shell at Mach 1/3: log10 of the overabundance", _shell_error),
     Claim("Table 1, Mach 1/3, x1: R_eff / h_ij (paper 3.8)",
-          "R_eff / h_ij vs Table 1, Mach 1/3, x1 (mean of realisations)", _table1_error),
+          "R_eff / h_ij vs Table 1, Mach 1/3, x1", _table1_error),
 )
 
 

@@ -61,25 +61,26 @@ def mean_radius(model, check, scatter):
 
 
 def table_mean_rows(models):
-    """Tables 1 and 2 for every model run in more than one realisation (single runs are judged
-    by their own rows), with the pooled realisation scatter in our error."""
+    """Tables 1 and 2 for every model, judged here and only here (a run's own Table rows are
+    info): the mean over its realisations, with the pooled realisation scatter in our error
+    (over sqrt(n)); a model run once carries the pooled scatter of one run."""
     rows = []
     for check, _, prefix in READINGS:
         scatter, _ = radius_scatter(models, check)
         for m in models:
-            if m.n < 2:
-                continue
             r_eff, r_err = mean_radius(m, check, scatter)
             for row in table_rows_of(m.params):
+                realisations = (f"mean of {m.n} realisations" if m.n > 1
+                                else "one realisation")
                 where = (f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, "
-                         f"x{row.factor}; mean of {m.n} realisations")
+                         f"x{row.factor}; {realisations}")
                 for name, h in TABLE_COLUMNS:
                     scale = 1.0 if h is None else m.mean(h)
                     value, error = (row.r_eff_mpc_read if h is None
                                     else getattr(row, f"r_eff_over_{h}"))
                     note = f"; {row.r_eff_error_note}" if h is None else ""
                     full = (f"{name} vs Table {row.table}, Mach {row.mach_label}, "
-                            f"x{row.factor} (mean of realisations)")
+                            f"x{row.factor}")
                     tolerance = float(np.hypot(error, r_err / scale))
                     if prefix:
                         rows.append(alternative(full, r_eff / scale, value, tolerance, "",

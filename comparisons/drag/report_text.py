@@ -227,9 +227,10 @@ def decelerating_discussion(summaries, rows):
     table = [r for name, r in tier.items() if name.startswith("R_eff / h_ij vs Table")]
     if table:
         passed = sum(r.passed for r in table)
-        listed = "; ".join(f"{r.check.split('vs ')[1].split(' (mean')[0]}: {_g(r.measured)} "
+        listed = "; ".join(f"{r.check.split('vs ')[1]}: {_g(r.measured)} "
                            f"against {_g(r.expected)} ({_verdict(r)})" for r in table)
-        parts.append(f"Tables 1 and 2 (means over realisations, printed a0). R_eff/h_ij: "
+        parts.append(f"Tables 1 and 2 (printed a0; each model once, as the mean of its "
+                     f"realisations where it has several). R_eff/h_ij: "
                      f"{listed}. {passed} of {len(table)} within the combined error.")
     exponents = [r for name, r in tier.items() if name.startswith("set 3 (") and r.judged]
     if exponents:

@@ -151,10 +151,11 @@ def metrics(result, p):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
         for name, (value, error), ours, our_error, note in table_comparison(
                 row, s["r_eff_mpc"], s["r_eff_error_mpc"], h):
-            rows.append(checks.absolute(f"{name} vs Table {row.table}", ours, value,
-                                        float(np.hypot(error, our_error)), "",
-                                        f"{where}; printed a0; combined error"
-                                        + (f"; {note}" if note else "")))
+            # info here: the tier checks judge each Table row once, over the realisations
+            rows.append(checks.info(f"{name} vs Table {row.table}", ours, "",
+                                    f"{where}; printed a0; judged in the tier checks"
+                                    + (f"; {note}" if note else ""),
+                                    error=our_error, expected=value))
         for name, (value, error), ours, our_error, note in table_comparison(
                 row, s["r_eff_alternative_mpc"], s["r_eff_alternative_error_mpc"], h):
             rows.append(run_checks.alternative(f"{name} vs Table {row.table}", ours, value,
