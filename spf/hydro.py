@@ -23,6 +23,19 @@ from .symmetrisation import pair_dwdr, pair_length
 BALSARA_EPSILON = 1e-4  # Balsara 1995: keeps f finite where div v and curl v both vanish
 
 
+@njit(cache=True, inline="always")
+def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta2, f_i, f_j):
+    """Pi_ij (Monaghan 1992 eq. 4.2) times the mean Balsara factor (f_i + f_j)/2; 0 unless the
+    pair approaches (v_ij . r_ij < 0). rhobar = (rho_i + rho_j)/2, cbar = (c_i + c_j)/2."""
+    if not vdotr < 0.0:
+        return 0.0
+    mu = h_ij * vdotr / (r2 + eta2 * h_ij * h_ij)
+    cbar = 0.5 * (c_i + c_j)
+    rhobar = 0.5 * (rho_i + rho_j)
+    visc = (-alpha * cbar * mu + beta * mu * mu) / rhobar
+    return visc * (0.5 * (f_i + f_j))
+
+
 @njit(cache=True, parallel=True)
 def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, balsara,
                  offsets, index, lengths, symmetrisation, kernel,
@@ -64,12 +77,9 @@ def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, ba
             visc = 0.0
             vsig = sound_speed[i] + sound_speed[j]
             if vdotr < 0.0:
-                hij = pair_length(hi, h[j], symmetrisation)
-                mu = hij * vdotr / (r2 + eta2 * hij * hij)
-                cbar = 0.5 * (sound_speed[i] + sound_speed[j])
-                rhobar = 0.5 * (density[i] + density[j])
-                visc = (-alpha * cbar * mu + beta * mu * mu) / rhobar
-                visc *= 0.5 * (balsara[i] + balsara[j])
+                visc = monaghan_viscosity(vdotr, r2, pair_length(hi, h[j], symmetrisation),
+                                          sound_speed[i], sound_speed[j], density[i],
+                                          density[j], alpha, beta, eta2, balsara[i], balsara[j])
                 vsig -= 3.0 * vdotr / r
             if vsig > vsig_max:
                 vsig_max = vsig

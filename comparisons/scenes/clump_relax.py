@@ -42,6 +42,7 @@ UNITS = MPC_1E10MSUN_KMS
 GYR = 1e9 * YEAR_S / UNITS.time_s  # one Gyr in code time units
 KPC = 1e-3  # code length unit is the Mpc
 RELAXED_KINETIC_FRACTION = 0.01  # at rest: kinetic energy below 1 % of |potential energy|
+CONTRACTION_LIMIT = 1.0  # r_half(end)/r_half(start): a dissipative collapse from rest contracts
 
 
 @dataclass(frozen=True)
@@ -176,8 +177,13 @@ def metrics(result, p):
                            RELAXED_KINETIC_FRACTION, "fraction", "a relaxed clump is at rest"),
         checks.upper_bound("total energy (bound if < 0)", (kinetic + thermal + potential),
                            0.0, "1e10 Msun (km/s)^2", "self-gravitating clump is bound"),
-        checks.lower_bound("half-mass radius at end", motion["half_mass_radius"][-1] / KPC,
-                           0.0, "kpc", "recorded for the report (paper: R ~ 70 kpc, sec. 4)"),
+        checks.upper_bound("half-mass radius at end / at start",
+                           motion["half_mass_radius"][-1] / motion["half_mass_radius"][0],
+                           CONTRACTION_LIMIT, "",
+                           "released at rest, bound, losing energy to viscosity and never "
+                           "heated (u fixed): the clump ends more compact than it started"),
+        checks.info("half-mass radius at end", motion["half_mass_radius"][-1] / KPC, "kpc",
+                    "recorded for the report (paper: R ~ 70 kpc, sec. 4)"),
     ]
 
 
