@@ -14,11 +14,13 @@ The signal speed for the time step is v_sig_ij = c_i + c_j - 3 min(0, v_ij . r_i
 (Tittley et al. 2001 figs 8-9 split a remora's force this way).
 """
 
+import functools
+
 import numpy as np
 from numba import njit, prange
 
 from .neighbours import periodic_delta
-from .symmetrisation import pair_dwdr, pair_length
+from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr, pair_length
 
 BALSARA_EPSILON = 1e-4  # Balsara 1995: keeps f finite where div v and curl v both vanish
 
@@ -26,17 +28,95 @@ BALSARA_EPSILON = 1e-4  # Balsara 1995: keeps f finite where div v and curl v bo
 @njit(cache=True, inline="always")
 def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta2, f_i, f_j):
     """Pi_ij (Monaghan 1992 eq. 4.2) times the mean Balsara factor (f_i + f_j)/2; 0 unless the
-    pair approaches (v_ij . r_ij < 0). rhobar = (rho_i + rho_j)/2, cbar = (c_i + c_j)/2."""
-    if not vdotr < 0.0:
-        return 0.0
+    pair approaches (v_ij . r_ij < 0). rhobar = (rho_i + rho_j)/2, cbar = (c_i + c_j)/2.
+
+    Computed for every pair and selected (not branched), so that the force loop vectorises;
+    a receding or coincident pair's value (possibly 0/0) is discarded by the select."""
     mu = h_ij * vdotr / (r2 + eta2 * h_ij * h_ij)
     cbar = 0.5 * (c_i + c_j)
     rhobar = 0.5 * (rho_i + rho_j)
     visc = (-alpha * cbar * mu + beta * mu * mu) / rhobar
-    return visc * (0.5 * (f_i + f_j))
+    visc = visc * (0.5 * (f_i + f_j))
+    return visc if vdotr < 0.0 else 0.0
 
 
-@njit(cache=True, parallel=True)
+@functools.lru_cache(maxsize=None)
+def _force_loop(symmetrisation, kernel, split, balsara):
+    """The force loop with its switches frozen at compile time (see density._density_loop)."""
+
+    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+    def loop(position, velocity, mass, h, density, pressure_term, sound_speed, balsara_factor,
+             offsets, index, lengths, alpha, beta, eta2, acceleration, dudt, signal_speed,
+             viscous_acceleration):
+        n = position.shape[0]
+        for i in prange(n):
+            hi = h[i]
+            xi = position[i, 0]
+            yi = position[i, 1]
+            zi = position[i, 2]
+            vxi = velocity[i, 0]
+            vyi = velocity[i, 1]
+            vzi = velocity[i, 2]
+            ci = sound_speed[i]
+            rhoi = density[i]
+            fi = balsara_factor[i] if balsara else 1.0
+            pi_term = pressure_term[i]
+            ax = 0.0
+            ay = 0.0
+            az = 0.0
+            vax = 0.0
+            vay = 0.0
+            vaz = 0.0
+            du = 0.0
+            vsig_bits = np.float64(2.0 * ci).view(np.int64)
+            for k in range(offsets[i], offsets[i + 1]):
+                j = index[k]
+                dx = periodic_delta(xi - position[j, 0], lengths[0])
+                dy = periodic_delta(yi - position[j, 1], lengths[1])
+                dz = periodic_delta(zi - position[j, 2], lengths[2])
+                r2 = dx * dx + dy * dy + dz * dz
+                r = r2 ** 0.5
+                # coincident pair: the gradient direction is undefined, the pair is skipped
+                inverse_r = 1.0 / r if r2 > 0.0 else 0.0
+                hj = h[j]
+                g = pair_dwdr(r, hi, hj, symmetrisation, kernel) * inverse_r
+                vx = vxi - velocity[j, 0]
+                vy = vyi - velocity[j, 1]
+                vz = vzi - velocity[j, 2]
+                vdotr = vx * dx + vy * dy + vz * dz
+                cj = sound_speed[j]
+                fj = balsara_factor[j] if balsara else 1.0
+                visc = monaghan_viscosity(vdotr, r2, pair_length(hi, hj, symmetrisation), ci, cj,
+                                          rhoi, density[j], alpha, beta, eta2, fi, fj)
+                # signal speed (Monaghan 1997) over the pairs the kernel reaches, maximised
+                # on the bit patterns: for v >= 0 they order as the values (and a NaN wins),
+                # and an integer maximum vectorises where a floating-point one does not
+                vsig = ci + cj - (3.0 * vdotr * inverse_r if vdotr < 0.0 else 0.0)
+                bits = np.float64(vsig if g != 0.0 else 0.0).view(np.int64)
+                vsig_bits = bits if bits > vsig_bits else vsig_bits
+                scale = mass[j] * (pi_term + pressure_term[j] + visc) * g
+                ax -= scale * dx
+                ay -= scale * dy
+                az -= scale * dz
+                if split:
+                    vscale = mass[j] * visc * g
+                    vax -= vscale * dx
+                    vay -= vscale * dy
+                    vaz -= vscale * dz
+                du += mass[j] * (pi_term + 0.5 * visc) * g * vdotr
+            acceleration[i, 0] = ax
+            acceleration[i, 1] = ay
+            acceleration[i, 2] = az
+            if split:
+                viscous_acceleration[i, 0] = vax
+                viscous_acceleration[i, 1] = vay
+                viscous_acceleration[i, 2] = vaz
+            dudt[i] = du
+            signal_speed[i] = np.int64(vsig_bits).view(np.float64)
+
+    return loop
+
+
 def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, balsara,
                  offsets, index, lengths, symmetrisation, kernel,
                  alpha, beta, eta2, acceleration, dudt, signal_speed,
@@ -44,65 +124,17 @@ def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, ba
     """Fill acceleration (N,3), dudt (N,), signal_speed (N,) (max over neighbours).
 
     If ``split`` is True, viscous_acceleration (N,3) receives the viscous part alone.
+    ``balsara`` is the per-particle Balsara factor, or None for none (f = 1).
+    Sums are accumulated in a vectorised order: the same to round-off (~1e-15) as a serial
+    sum, and each pair's force is still exactly antisymmetric.
     """
-    n = position.shape[0]
-    for i in prange(n):
-        hi = h[i]
-        pi_term = pressure[i] / (density[i] * density[i])
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        vax = 0.0
-        vay = 0.0
-        vaz = 0.0
-        du = 0.0
-        vsig_max = 2.0 * sound_speed[i]
-        for k in range(offsets[i], offsets[i + 1]):
-            j = index[k]
-            dx = periodic_delta(position[i, 0] - position[j, 0], lengths[0])
-            dy = periodic_delta(position[i, 1] - position[j, 1], lengths[1])
-            dz = periodic_delta(position[i, 2] - position[j, 2], lengths[2])
-            r2 = dx * dx + dy * dy + dz * dz
-            if r2 == 0.0:
-                continue  # coincident pair: the gradient direction is undefined
-            r = r2 ** 0.5
-            dwdr = pair_dwdr(r, hi, h[j], symmetrisation, kernel)
-            if dwdr == 0.0:
-                continue
-            g = dwdr / r
-            vx = velocity[i, 0] - velocity[j, 0]
-            vy = velocity[i, 1] - velocity[j, 1]
-            vz = velocity[i, 2] - velocity[j, 2]
-            vdotr = vx * dx + vy * dy + vz * dz
-            visc = 0.0
-            vsig = sound_speed[i] + sound_speed[j]
-            if vdotr < 0.0:
-                visc = monaghan_viscosity(vdotr, r2, pair_length(hi, h[j], symmetrisation),
-                                          sound_speed[i], sound_speed[j], density[i],
-                                          density[j], alpha, beta, eta2, balsara[i], balsara[j])
-                vsig -= 3.0 * vdotr / r
-            if vsig > vsig_max:
-                vsig_max = vsig
-            pj_term = pressure[j] / (density[j] * density[j])
-            scale = mass[j] * (pi_term + pj_term + visc) * g
-            ax -= scale * dx
-            ay -= scale * dy
-            az -= scale * dz
-            if split:
-                vscale = mass[j] * visc * g
-                vax -= vscale * dx
-                vay -= vscale * dy
-                vaz -= vscale * dz
-            du += mass[j] * (pi_term + 0.5 * visc) * g * vdotr
-        acceleration[i, 0] = ax
-        acceleration[i, 1] = ay
-        acceleration[i, 2] = az
-        if split:
-            viscous_acceleration[i, 0] = vax
-            viscous_acceleration[i, 1] = vay
-            viscous_acceleration[i, 2] = vaz
-        dudt[i] = du
-        signal_speed[i] = vsig_max
+    pressure_term = pressure / (density * density)
+    use_balsara = balsara is not None
+    factor = balsara if use_balsara else np.empty(0)
+    _force_loop(int(symmetrisation), int(kernel), bool(split), use_balsara)(
+        position, velocity, mass, h, density, pressure_term, sound_speed, factor, offsets,
+        index, lengths, float(alpha), float(beta), float(eta2), acceleration, dudt,
+        signal_speed, viscous_acceleration)
 
 
 def balsara_factor(divergence, curl, sound_speed, h):

@@ -41,32 +41,37 @@ def kernel_id(name):
 
 @njit(cache=True, inline="always")
 def kernel_f(q, kernel):
-    """Dimensionless kernel f(q); W = f(q)/(pi h^3)."""
-    if q >= 2.0:
-        return 0.0
+    """Dimensionless kernel f(q); W = f(q)/(pi h^3).
+
+    Written with selects rather than early returns, so that the pair loops compile branch-free
+    and vectorise (a data-dependent branch on q < 1 measured ~30 % of the density loop);
+    each branch's value is the same expression as before, bit for bit.
+    """
     if kernel == KERNEL_WENDLAND_C2:
         t = 1.0 - 0.5 * q
-        return 1.3125 * t * t * t * t * (1.0 + 2.0 * q)
-    if q < 1.0:
-        return 1.0 - 1.5 * q * q + 0.75 * q * q * q
-    t = 2.0 - q
-    return 0.25 * t * t * t
+        f = 1.3125 * t * t * t * t * (1.0 + 2.0 * q)
+    else:
+        t = 2.0 - q
+        outer = 0.25 * t * t * t
+        inner = 1.0 - 1.5 * q * q + 0.75 * q * q * q
+        f = inner if q < 1.0 else outer
+    return f if q < 2.0 else 0.0
 
 
 @njit(cache=True, inline="always")
 def kernel_df(q, kernel):
-    """Derivative f'(q); dW/dr = f'(q)/(pi h^4)."""
-    if q >= 2.0:
-        return 0.0
+    """Derivative f'(q); dW/dr = f'(q)/(pi h^4) (selects, as kernel_f)."""
     if kernel == KERNEL_WENDLAND_C2:
         t = 1.0 - 0.5 * q
-        return -6.5625 * q * t * t * t
-    if kernel == KERNEL_CUBIC_SPLINE_TC92 and q < 2.0 / 3.0:
-        return -1.0  # f'(2/3) = -3(2/3) + 2.25(2/3)^2 = -1
-    if q < 1.0:
-        return -3.0 * q + 2.25 * q * q
-    t = 2.0 - q
-    return -0.75 * t * t
+        df = -6.5625 * q * t * t * t
+    else:
+        t = 2.0 - q
+        outer = -0.75 * t * t
+        inner = -3.0 * q + 2.25 * q * q
+        df = inner if q < 1.0 else outer
+        if kernel == KERNEL_CUBIC_SPLINE_TC92:
+            df = -1.0 if q < 2.0 / 3.0 else df  # f'(2/3) = -3(2/3) + 2.25(2/3)^2 = -1
+    return df if q < 2.0 else 0.0
 
 
 @njit(cache=True, inline="always")

@@ -5,9 +5,10 @@ search radius (2h for SPH). It is symmetric (j in L(i) <=> i in L(j)), so the de
 loops can gather over it in parallel without write races, and any pair symmetrisation
 (whose support never exceeds 2 max(h_i, h_j)) finds all its pairs.
 
-It is built in two steps: a parallel gather over cells within R_i of each particle (the cell
-range adapts to R_i, so a 10x spread of h costs only where the large h are), then a transpose
-that adds the pairs seen only from the other side (R_i <= r_ij < R_j).
+It is built in two steps: a parallel gather over the cells that [x_i - R_i, x_i + R_i]^3
+overlaps (the range adapts to R_i, so a 10x spread of h costs only where the large h are; the
+cells are read as contiguous runs of a cell-sorted copy of the positions), then a transpose
+that adds the pairs seen only from the other side (R_i <= r_ij < R_j), marked by the gather.
 """
 
 import math
@@ -79,22 +80,49 @@ def build_cell_list(position, origin, cell_size, ncell):
 
 
 @njit(cache=True, inline="always")
-def _axis_range(c, reach, ncell, periodic):
-    """Cell range [lo, hi] along one axis (indices outside [0, ncell) wrap when periodic)."""
-    if periodic:
-        if 2 * reach + 1 >= ncell:
-            return 0, ncell - 1
-        return c - reach, c + reach
-    return max(c - reach, 0), min(c + reach, ncell - 1)
+def _cell_span(x, reach, origin, cell_size, ncell, periodic):
+    """Unwrapped cell indices [lo, hi] overlapped by [x - reach, x + reach] along one axis.
+
+    Periodic: indices outside [0, ncell) stand for images of the box (see _image); the span may
+    exceed ncell cells, each visit then being a different image, none of which can hold the
+    same particle within reach twice (reach < L/2). Open: clamped to the grid.
+    """
+    lo = int(math.floor((x - reach - origin) / cell_size))
+    hi = int(math.floor((x + reach - origin) / cell_size))
+    if not periodic:
+        lo = max(lo, 0)
+        hi = min(hi, ncell - 1)
+    return lo, hi
 
 
 @njit(cache=True, inline="always")
-def _wrap(c, ncell):
-    if c < 0:
-        return c + ncell
-    if c >= ncell:
-        return c - ncell
-    return c
+def _image(c, ncell, length):
+    """(wrapped cell index, coordinate shift of the image) of an unwrapped cell index.
+
+    By comparisons, not %: an integer division per visited row measured as costly as the
+    distance tests themselves.
+    """
+    wrapped = c
+    shift = 0.0
+    while wrapped < 0:
+        wrapped += ncell
+        shift -= length
+    while wrapped >= ncell:
+        wrapped -= ncell
+        shift += length
+    return wrapped, shift
+
+
+@njit(cache=True, inline="always")
+def _gap(x, c, origin, cell_size):
+    """Distance from x to the slab of unwrapped cell c along one axis (0 inside it)."""
+    low = origin + c * cell_size
+    if x < low:
+        return low - x
+    high = low + cell_size
+    if x > high:
+        return x - high
+    return 0.0
 
 
 def _make_gather(fill):
@@ -102,44 +130,80 @@ def _make_gather(fill):
     innermost loop measured ~2x slower)."""
 
     @njit(cache=True, parallel=True)
-    def gather(position, radius, origin, cell_size, ncell, periodic, lengths,
-               cell_start, order, offsets, out_index):
-        """Count (fill=False, into offsets[i+1]) or list (fill=True) j with r_ij < radius[i]."""
+    def gather(position, radius, slack, origin, cell_size, ncell, periodic, lengths, cell_start,
+               order, sorted_position, sorted_radius, offsets, out_index, one_sided):
+        """Count (fill=False, into offsets[i+1]) or list (fill=True) j != i with r_ij < R_i.
+
+        Cells are visited as (x, y) rows whose slab lies within R_i of x_i, each row as one
+        contiguous run (per image) of the cell-sorted positions along z, trimmed to the chord
+        sqrt(R_i^2 - d_xy^2) (so the candidates fill little more than the sphere); periodic
+        images by explicit shifts. Cell bounds are widened by ``slack`` so that rounding of the
+        cell assignment never hides a neighbour. fill=True also marks in one_sided[k] the pairs
+        with r_ij >= R_j (j does not list i: the completion adds them). Writes are branch-free:
+        each candidate is stored at the row's next free slot and kept only if it is within R_i
+        (out_index[-1] takes the overflow of a full row).
+        """
         n = position.shape[0]
         nx = ncell[0]
         ny = ncell[1]
         nz = ncell[2]
+        overflow = out_index.shape[0] - 1
         for i in prange(n):
             xi = position[i, 0]
             yi = position[i, 1]
             zi = position[i, 2]
             ri = radius[i]
             r2max = ri * ri
-            lox, hix = _axis_range(_cell_index(xi, origin[0], cell_size[0], nx),
-                                   int(math.ceil(ri / cell_size[0])), nx, periodic)
-            loy, hiy = _axis_range(_cell_index(yi, origin[1], cell_size[1], ny),
-                                   int(math.ceil(ri / cell_size[1])), ny, periodic)
-            loz, hiz = _axis_range(_cell_index(zi, origin[2], cell_size[2], nz),
-                                   int(math.ceil(ri / cell_size[2])), nz, periodic)
+            reach = ri + slack
+            reach2 = reach * reach
+            lox, hix = _cell_span(xi, reach, origin[0], cell_size[0], nx, periodic)
+            loy, hiy = _cell_span(yi, reach, origin[1], cell_size[1], ny, periodic)
             count = 0
             start = offsets[i]
+            end = offsets[i + 1]
             for a in range(lox, hix + 1):
-                ax = _wrap(a, nx)
+                gx = _gap(xi, a, origin[0], cell_size[0])
+                wa, shift_x = _image(a, nx, lengths[0])
+                px = xi - shift_x
                 for b in range(loy, hiy + 1):
-                    base = (ax * ny + _wrap(b, ny)) * nz
-                    for c in range(loz, hiz + 1):
-                        cell = base + _wrap(c, nz)
-                        for k in range(cell_start[cell], cell_start[cell + 1]):
-                            j = order[k]
-                            dx = periodic_delta(xi - position[j, 0], lengths[0])
-                            dy = periodic_delta(yi - position[j, 1], lengths[1])
-                            dz = periodic_delta(zi - position[j, 2], lengths[2])
-                            if dx * dx + dy * dy + dz * dz < r2max and j != i:
-                                if fill:
-                                    out_index[start + count] = j
-                                count += 1
+                    gy = _gap(yi, b, origin[1], cell_size[1])
+                    d2 = gx * gx + gy * gy
+                    if d2 >= reach2:
+                        continue
+                    chord = math.sqrt(reach2 - d2)
+                    loz, hiz = _cell_span(zi, chord, origin[2], cell_size[2], nz, periodic)
+                    wb, shift_y = _image(b, ny, lengths[1])
+                    py = yi - shift_y
+                    row = (wa * ny + wb) * nz
+                    c = loz
+                    while c <= hiz:
+                        wc, shift_z = _image(c, nz, lengths[2])
+                        run = min(hiz - c, nz - 1 - wc)  # cells after c in the same image
+                        pz = zi - shift_z
+                        k_end = cell_start[row + wc + run + 1]
+                        if fill:
+                            for k in range(cell_start[row + wc], k_end):
+                                dx = px - sorted_position[0, k]
+                                dy = py - sorted_position[1, k]
+                                dz = pz - sorted_position[2, k]
+                                r2 = dx * dx + dy * dy + dz * dz
+                                j = order[k]
+                                slot = start + count
+                                if slot >= end:
+                                    slot = overflow
+                                rj = sorted_radius[k]
+                                out_index[slot] = j
+                                one_sided[slot] = r2 >= rj * rj
+                                count += (r2 < r2max) & (j != i)
+                        else:
+                            for k in range(cell_start[row + wc], k_end):
+                                dx = px - sorted_position[0, k]
+                                dy = py - sorted_position[1, k]
+                                dz = pz - sorted_position[2, k]
+                                count += dx * dx + dy * dy + dz * dz < r2max
+                        c += run + 1
             if not fill:
-                offsets[i + 1] = count
+                offsets[i + 1] = count - 1  # i found itself once (its own image, r = 0)
 
     return gather
 
@@ -148,45 +212,44 @@ _count_within = _make_gather(False)
 _list_within = _make_gather(True)
 
 
-@njit(cache=True)
-def _symmetric_completion(position, radius, lengths, offsets_a, index_a):
-    """Add to L(i) every j with i in A(j) but r_ij >= radius[i] (seen only from j's side)."""
-    n = position.shape[0]
+@njit(cache=True, parallel=True)
+def _symmetric_completion(offsets_a, index_a, one_sided):
+    """Add to L(j) every i whose gather found j with r_ij >= R_j (seen only from i's side).
+
+    The marked pairs are few wherever h varies smoothly; their scatter is serial (it would
+    race), the copy of the gathered rows parallel. Extras follow each row, sources ascending.
+    """
+    n = offsets_a.shape[0] - 1
+    marked = np.zeros(n, dtype=np.int64)  # marked pairs in row i
+    for i in prange(n):
+        m = 0
+        for k in range(offsets_a[i], offsets_a[i + 1]):
+            m += one_sided[k]
+        marked[i] = m
     extra = np.zeros(n, dtype=np.int64)
-    for j in range(n):
-        for k in range(offsets_a[j], offsets_a[j + 1]):
-            i = index_a[k]
-            if radius[i] >= radius[j]:
-                continue  # r_ij < radius[j] <= radius[i]: i already lists j
-            dx = periodic_delta(position[i, 0] - position[j, 0], lengths[0])
-            dy = periodic_delta(position[i, 1] - position[j, 1], lengths[1])
-            dz = periodic_delta(position[i, 2] - position[j, 2], lengths[2])
-            if dx * dx + dy * dy + dz * dz >= radius[i] * radius[i]:
-                extra[i] += 1
+    for i in range(n):
+        if marked[i]:
+            for k in range(offsets_a[i], offsets_a[i + 1]):
+                if one_sided[k]:
+                    extra[index_a[k]] += 1
     offsets = np.zeros(n + 1, dtype=np.int64)
     for i in range(n):
         offsets[i + 1] = offsets[i] + (offsets_a[i + 1] - offsets_a[i]) + extra[i]
-    extra_total = offsets[n] - offsets_a[n]
     index = np.empty(offsets[n], dtype=np.int32)
+    for i in prange(n):
+        base = offsets[i] - offsets_a[i]
+        for k in range(offsets_a[i], offsets_a[i + 1]):
+            index[base + k] = index_a[k]
     cursor = np.empty(n, dtype=np.int64)
     for i in range(n):
-        m = offsets_a[i + 1] - offsets_a[i]
-        for k in range(m):
-            index[offsets[i] + k] = index_a[offsets_a[i] + k]
-        cursor[i] = offsets[i] + m
-    for j in range(n):
-        if extra_total == 0:
-            break
-        for k in range(offsets_a[j], offsets_a[j + 1]):
-            i = index_a[k]
-            if radius[i] >= radius[j]:
-                continue
-            dx = periodic_delta(position[i, 0] - position[j, 0], lengths[0])
-            dy = periodic_delta(position[i, 1] - position[j, 1], lengths[1])
-            dz = periodic_delta(position[i, 2] - position[j, 2], lengths[2])
-            if dx * dx + dy * dy + dz * dz >= radius[i] * radius[i]:
-                index[cursor[i]] = j
-                cursor[i] += 1
+        cursor[i] = offsets[i] + (offsets_a[i + 1] - offsets_a[i])
+    for i in range(n):
+        if marked[i]:
+            for k in range(offsets_a[i], offsets_a[i + 1]):
+                if one_sided[k]:
+                    j = index_a[k]
+                    index[cursor[j]] = i
+                    cursor[j] += 1
     return offsets, index
 
 
@@ -235,19 +298,33 @@ def neighbour_list(position, radius, box):
                 f"box ({half:.6g}); the minimum image would miss neighbours: use more particles "
                 f"or a smaller N_SPH"
             )
-    origin, cell_size, ncell, lengths = cell_grid(position, radius, box)
+    if radius.size and not radius.min() > 0.0:
+        worst = int(np.argmin(radius))
+        raise ValueError(f"search radius {radius[worst]!r} of particle {worst} must be > 0")
+    origin, cell_size, ncell, _ = cell_grid(position, radius, box)
     cell_start, order = build_cell_list(position, origin, cell_size, ncell)
+    sorted_position = np.ascontiguousarray(position[order].T)  # (3, N): contiguous runs per axis
+    sorted_radius = np.ascontiguousarray(radius[order])
     n = position.shape[0]
     offsets_a = np.zeros(n + 1, dtype=np.int64)
-    dummy = np.empty(0, dtype=np.int32)
-    _count_within(position, radius, origin, cell_size, ncell, box.periodic, lengths,
-                  cell_start, order, offsets_a, dummy)
+    no_index = np.empty(0, dtype=np.int32)
+    no_flags = np.empty(0, dtype=np.uint8)
+    image_lengths = box.lengths  # zeros for an open box: no images (inf would give 0 x inf)
+    # rounding of a coordinate (~1e-16 of its size) must never move a neighbour out of the
+    # visited cells: widen them by far more than that, far less than any cell
+    slack = 1e-12 * (float(np.max(np.abs(origin))) + float(np.max(cell_size * ncell))
+                     + float(radius.max(initial=0.0)))
+    _count_within(position, radius, slack, origin, cell_size, ncell, box.periodic,
+                  image_lengths, cell_start, order, sorted_position, sorted_radius, offsets_a,
+                  no_index, no_flags)
     gather_count = offsets_a[1:].copy()
     np.cumsum(offsets_a, out=offsets_a)
-    index_a = np.empty(offsets_a[-1], dtype=np.int32)
-    _list_within(position, radius, origin, cell_size, ncell, box.periodic, lengths,
-                 cell_start, order, offsets_a, index_a)
-    offsets, index = _symmetric_completion(position, radius, lengths, offsets_a, index_a)
+    index_a = np.empty(offsets_a[-1] + 1, dtype=np.int32)  # + 1: the overflow slot
+    one_sided = np.empty(offsets_a[-1] + 1, dtype=np.uint8)
+    _list_within(position, radius, slack, origin, cell_size, ncell, box.periodic,
+                 image_lengths, cell_start, order, sorted_position, sorted_radius, offsets_a,
+                 index_a, one_sided)
+    offsets, index = _symmetric_completion(offsets_a, index_a, one_sided)
     return offsets, index, gather_count, order
 
 

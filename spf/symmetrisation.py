@@ -14,6 +14,12 @@ from numba import njit
 
 from .kernels import kernel_dwdr, kernel_w
 
+# Floating-point licence of the pair loops: reassociation (so that sums vectorise) and fused
+# multiply-adds; results equal a serial sum to round-off (~1e-15 relative), are the same on
+# every run and thread count, and may differ at that level between CPUs of different vector
+# width. No 'nnan'/'ninf': NaN must propagate so that a numerical breakdown is seen.
+PAIR_LOOP_FASTMATH = {"reassoc", "contract"}
+
 SYMMETRISATION_KERNEL = 0
 SYMMETRISATION_ARITHMETIC = 1
 SYMMETRISATION_HARMONIC = 2

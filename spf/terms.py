@@ -98,7 +98,7 @@ class HydroTerm:
                                      divergence, curl)
             balsara = balsara_factor(divergence, curl, sound_speed, h)
         else:
-            balsara = np.ones(p.n)
+            balsara = None
         acceleration = np.empty((p.n, 3))
         dudt = np.empty(p.n)
         signal_speed = np.empty(p.n)

@@ -232,9 +232,8 @@ def engine_forces(position, velocity, mass, h, density, pressure, sound_speed, s
     acceleration = np.empty((n, 3))
     dudt = np.empty(n)
     vsig = np.empty(n)
-    f = np.ones(n) if balsara is None else balsara
-    hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, f, offsets, index,
-                 kernel_lengths(box), symmetrisation_id(symmetrisation), kernel_id(kernel),
+    hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, balsara, offsets,
+                 index, kernel_lengths(box), symmetrisation_id(symmetrisation), kernel_id(kernel),
                  alpha, beta, eta2, acceleration, dudt, vsig, np.empty((0, 3)), False)
     return acceleration, dudt, vsig
 
