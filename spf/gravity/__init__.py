@@ -135,7 +135,8 @@ def accelerations(pos, mass, softening, *, method="direct", softening_kernel="pl
         box = float(box)
         if not (np.isfinite(box) and box > 0.0):
             raise ValueError(f"box must be finite and > 0, got {box!r}")
-        acc, pot = entry.solver(pos, mass, G, kernel_id, length, box, **solver_options)
+        acc, pot = entry.solver(pos, mass, G, kernel_id, length, box,
+                                potential=return_potential, **solver_options)
     else:
         if box is not None:
             raise ValueError(f"method {method!r} is for isolated systems; box={box!r} given "

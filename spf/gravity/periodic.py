@@ -104,11 +104,13 @@ def _tsc_weights(d, w):
 
 
 @njit(cache=True)
-def tsc_interpolate(pos, n_mesh, cell, field_x, field_y, field_z, field_phi, acc, pot):
-    """Gather the three acceleration meshes and the potential mesh at the particles, TSC weights.
+def tsc_interpolate(pos, n_mesh, cell, fields, acc, pot):
+    """Gather the acceleration meshes fields[0:3] (and the potential mesh fields[3], if pot has
+    room for it) at the particles, TSC weights.
 
     Serial: ~100 flops a particle, cheaper than waking a thread pool at N ~ 1e4.
     """
+    with_potential = pot.shape[0] > 0
     wx = np.empty(3)
     wy = np.empty(3)
     wz = np.empty(3)
@@ -130,17 +132,20 @@ def tsc_interpolate(pos, n_mesh, cell, field_x, field_y, field_z, field_phi, acc
             gx = (ix + a - 1) % n_mesh
             for b in range(3):
                 gy = (iy + b - 1) % n_mesh
+                wab = wx[a] * wy[b]
                 for c in range(3):
                     gz = (iz + c - 1) % n_mesh
-                    w = wx[a] * wy[b] * wz[c]
-                    ax += w * field_x[gx, gy, gz]
-                    ay += w * field_y[gx, gy, gz]
-                    az += w * field_z[gx, gy, gz]
-                    phi += w * field_phi[gx, gy, gz]
+                    w = wab * wz[c]
+                    ax += w * fields[0, gx, gy, gz]
+                    ay += w * fields[1, gx, gy, gz]
+                    az += w * fields[2, gx, gy, gz]
+                    if with_potential:
+                        phi += w * fields[3, gx, gy, gz]
         acc[p, 0] = ax
         acc[p, 1] = ay
         acc[p, 2] = az
-        pot[p] = phi
+        if with_potential:
+            pot[p] = phi
 
 
 @functools.lru_cache(maxsize=4)
@@ -174,29 +179,30 @@ def mesh_operators(n_mesh, box, split_radius):
     return green, gradient
 
 
-def mesh_long_range(pos, mass, box, n_mesh, split_radius, G, workers):
-    """Long-range accelerations and potentials at ``pos`` from one Gaussian-filtered TSC mesh."""
+def mesh_long_range(pos, mass, box, n_mesh, split_radius, G, workers, potential=True):
+    """Long-range accelerations and potentials (None unless asked for) at ``pos`` from one
+    Gaussian-filtered TSC mesh."""
     cell = box / n_mesh
     rho = np.zeros((n_mesh, n_mesh, n_mesh))
     tsc_deposit(pos, mass, n_mesh, cell, rho)
     green, gradient = mesh_operators(n_mesh, float(box), float(split_radius))
     phi_k = (G * green) * scipy.fft.rfftn(rho, workers=workers)
-    spectra = np.empty((4,) + phi_k.shape, dtype=complex)
+    spectra = np.empty((4 if potential else 3,) + phi_k.shape, dtype=complex)
     for axis in range(3):
         np.multiply(gradient[axis], phi_k, out=spectra[axis])
-    spectra[3] = phi_k
+    if potential:
+        spectra[3] = phi_k
     fields = scipy.fft.irfftn(spectra, s=rho.shape, axes=(1, 2, 3), workers=workers)
     acc = np.empty((pos.shape[0], 3))
-    pot = np.empty(pos.shape[0])
-    tsc_interpolate(pos, n_mesh, cell, np.ascontiguousarray(fields[0]),
-                    np.ascontiguousarray(fields[1]), np.ascontiguousarray(fields[2]),
-                    np.ascontiguousarray(fields[3]), acc, pot)
-    return acc, pot
+    pot = np.empty(pos.shape[0] if potential else 0)
+    tsc_interpolate(pos, n_mesh, cell, np.ascontiguousarray(fields), acc, pot)
+    return acc, (pot if potential else None)
 
 
 def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25,
-               cutoff_splits=6.0, interlace=True):
-    """Periodic P3M accelerations and potentials. Returns (acc, pot) in the caller's order.
+               cutoff_splits=6.0, interlace=True, potential=True):
+    """Periodic P3M accelerations and potentials. Returns (acc, pot) in the caller's order;
+    pot is None if ``potential`` is False (its mesh, interpolation and pair sums are skipped).
 
     ``n_mesh``: mesh points per side; ``split_cells``: r_s in mesh cells; ``cutoff_splits``:
     r_cut in units of r_s; ``interlace``: average a second mesh shifted by half a cell along
@@ -222,16 +228,21 @@ def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25
     workers = numba.get_num_threads()
     wrapped = np.ascontiguousarray(np.mod(pos, box))
     wrapped[wrapped >= box] = 0.0  # np.mod can return box itself for tiny negative inputs
-    acc, pot = mesh_long_range(wrapped, mass, box, n_mesh, split_radius, G, workers)
+    acc, pot = mesh_long_range(wrapped, mass, box, n_mesh, split_radius, G, workers, potential)
     if interlace:
         shifted = np.mod(wrapped + 0.5 * box / n_mesh, box)
         acc_shifted, pot_shifted = mesh_long_range(shifted, mass, box, n_mesh, split_radius, G,
-                                                   workers)
+                                                   workers, potential)
         acc = 0.5 * (acc + acc_shifted)
-        pot = 0.5 * (pot + pot_shifted)
-    acc_short, pot_short = short_range(wrapped, mass, box, split_radius, r_cut, G, kernel_id, length)
+        if potential:
+            pot = 0.5 * (pot + pot_shifted)
+    acc_short, pot_short = short_range(wrapped, mass, box, split_radius, r_cut, G, kernel_id,
+                                       length, potential)
     acc += acc_short
-    pot += pot_short
-    # self term and zero-mean constant of the erfc kernel (module docstring: potential convention)
-    pot += G * mass / (split_radius * ROOT_PI) + 4.0 * np.pi * G * mass.sum() * split_radius ** 2 / box ** 3
+    if potential:
+        pot += pot_short
+        # self term and zero-mean constant of the erfc kernel (module docstring: potential
+        # convention)
+        pot += (G * mass / (split_radius * ROOT_PI)
+                + 4.0 * np.pi * G * mass.sum() * split_radius ** 2 / box ** 3)
     return acc, pot
