@@ -31,7 +31,8 @@ def _density_loop(symmetrisation, kernel):
     """The density loop with symmetrisation and kernel frozen at compile time (as integers
     they cost ~70 % more per pair in the innermost loop, measured)."""
 
-    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
+          error_model="numpy")
     def loop(position, mass, h, offsets, index, lengths, density, neighbour_count):
         n = position.shape[0]
         for i in prange(n):
@@ -73,7 +74,8 @@ def density_sum(position, mass, h, offsets, index, lengths, symmetrisation, kern
 
 @functools.lru_cache(maxsize=None)
 def _divergence_curl_loop(symmetrisation, kernel):
-    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
+          error_model="numpy")
     def loop(position, velocity, mass, density, h, offsets, index, lengths, divergence, curl):
         n = position.shape[0]
         for i in prange(n):

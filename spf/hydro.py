@@ -44,7 +44,8 @@ def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta
 def _force_loop(symmetrisation, kernel, split, balsara):
     """The force loop with its switches frozen at compile time (see density._density_loop)."""
 
-    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH)
+    @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
+          error_model="numpy")
     def loop(position, velocity, mass, h, density, pressure_term, sound_speed, balsara_factor,
              offsets, index, lengths, alpha, beta, eta2, acceleration, dudt, signal_speed,
              viscous_acceleration):

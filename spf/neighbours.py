@@ -253,6 +253,81 @@ def _symmetric_completion(offsets_a, index_a, one_sided):
     return offsets, index
 
 
+SKIN_BINS = 64  # classes of h (log-spaced) for the skin criterion below
+
+
+@njit(cache=True)
+def skin_covers(position, built_at, lengths, h, radius):
+    """True if a pair list built at ``built_at`` to radii ``radius`` still holds every pair
+    within 2 max(h_i, h_j) now (the pairs any loop needs).
+
+    With d_k = x_k - x_k(build) (minimum image) and a pair (i, j) in which i has the larger h
+    now, r(build) <= r(now) + |d_i - d_j| < 2 h_i + |d_i - d_j|, which is <= R_i (so the pair
+    was listed) if 2 h_i + |d_i - c| + D <= R_i, where c is the centre of the bounding box of
+    the displacements of all particles with h <= h_i and D its half-diagonal. Those sets are
+    taken as prefixes of log-spaced classes of h. So only motion relative to particles of
+    smaller h uses up a particle's skin: a small-h clump moving through a medium at rest
+    exhausts the medium's wide skin, not its own narrow one.
+    """
+    n = position.shape[0]
+    if n == 0:
+        return True
+    low = math.log(h[0])
+    high = low
+    for k in range(n):
+        v = math.log(h[k])
+        low = min(low, v)
+        high = max(high, v)
+    width = (high - low) / SKIN_BINS if high > low else 1.0
+    box_lo = np.full((SKIN_BINS, 3), np.inf)
+    box_hi = np.full((SKIN_BINS, 3), -np.inf)
+    bins = np.empty(n, dtype=np.int64)
+    moved = np.empty((n, 3))
+    for k in range(n):
+        b = min(int((math.log(h[k]) - low) / width), SKIN_BINS - 1)
+        bins[k] = b
+        for a in range(3):
+            d = periodic_delta(position[k, a] - built_at[k, a], lengths[a])
+            moved[k, a] = d
+            box_lo[b, a] = min(box_lo[b, a], d)
+            box_hi[b, a] = max(box_hi[b, a], d)
+    for b in range(1, SKIN_BINS):  # prefixes: every class of h up to this one
+        for a in range(3):
+            box_lo[b, a] = min(box_lo[b, a], box_lo[b - 1, a])
+            box_hi[b, a] = max(box_hi[b, a], box_hi[b - 1, a])
+    for k in range(n):
+        b = bins[k]
+        offset2 = 0.0
+        half2 = 0.0
+        for a in range(3):
+            centre = 0.5 * (box_lo[b, a] + box_hi[b, a])
+            offset2 += (moved[k, a] - centre) ** 2
+            half2 += (0.5 * (box_hi[b, a] - box_lo[b, a])) ** 2
+        if not 2.0 * h[k] + math.sqrt(offset2) + math.sqrt(half2) <= radius[k]:
+            return False
+    return True
+
+
+@njit(cache=True, parallel=True)
+def permute_pairs(offsets, index, order):
+    """The CSR pair list of particles re-sorted by ``order`` (new particle k = old order[k]):
+    the same pairs, each row in the same order, so sums over it are unchanged bit for bit."""
+    n = order.shape[0]
+    inverse = np.empty(n, dtype=np.int64)
+    for k in prange(n):
+        inverse[order[k]] = k
+    new_offsets = np.zeros(n + 1, dtype=np.int64)
+    for k in range(n):
+        new_offsets[k + 1] = new_offsets[k] + (offsets[order[k] + 1] - offsets[order[k]])
+    new_index = np.empty_like(index)
+    for k in prange(n):
+        old = order[k]
+        base = new_offsets[k] - offsets[old]
+        for m in range(offsets[old], offsets[old + 1]):
+            new_index[base + m] = inverse[index[m]]
+    return new_offsets, new_index
+
+
 def cell_grid(position, radius, box):
     """Choose (origin, cell_size, ncell, lengths) for a cell list.
 

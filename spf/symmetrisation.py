@@ -18,6 +18,8 @@ from .kernels import kernel_dwdr, kernel_w
 # multiply-adds; results equal a serial sum to round-off (~1e-15 relative), are the same on
 # every run and thread count, and may differ at that level between CPUs of different vector
 # width. No 'nnan'/'ninf': NaN must propagate so that a numerical breakdown is seen.
+# The pair loops also take error_model="numpy" (x/0 gives inf instead of raising): Python's
+# ZeroDivisionError check on every division kept loops with divisions scalar.
 PAIR_LOOP_FASTMATH = {"reassoc", "contract"}
 
 SYMMETRISATION_KERNEL = 0

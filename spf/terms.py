@@ -13,7 +13,7 @@ from .density import (density_sum, exact_smoothing_lengths, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .kernels import kernel_id
-from .neighbours import kernel_lengths, neighbour_list
+from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
 from .symmetrisation import symmetrisation_id
 
 FORCE, CONSTRAINT, MEASUREMENT = "force", "constraint", "measurement"
@@ -42,30 +42,38 @@ class HydroTerm:
         elif "n_neigh" not in state.per_particle:
             state.per_particle["n_neigh"] = np.full(particles.n, float(spec.n_sph))
         self.first = True
-        self.pairs = None  # (offsets, index, build positions, build radii) of the pair list
+        self.pairs = None  # (offsets, index, build positions, build radii, build ids)
+        self.handed_order = None  # the cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
     def refresh(self, state):
-        self.pairs = None  # particles were re-sorted: the pair list's indices are stale
+        """Particles were re-sorted: permute the pair list if they were re-sorted by the order
+        this term's last build handed out (the integrator's reordering), else drop it."""
+        order, self.handed_order = self.handed_order, None
+        if self.pairs is None:
+            return
+        offsets, index, built_at, radius, ids = self.pairs
+        if order is None or len(order) != len(ids) or not np.array_equal(ids[order],
+                                                                         state.particles.ids):
+            self.pairs = None
+            return
+        offsets, index = permute_pairs(offsets, index, order)
+        self.pairs = (offsets, index, built_at[order], radius[order], ids[order])
 
     def _pair_list(self, state):
-        """The pair list, rebuilt only when the Verlet skin no longer covers the motion: a pair
-        within 2 max(h_i, h_j) now was within max(R_i, R_j) at the build if every particle moved
-        less than d and 2 h_i + 2 d <= R_i for all i (R = 2 h (1 + skin) at the build)."""
+        """The pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet skin
+        no longer covers the particles' relative motion (neighbours.skin_covers)."""
         p = state.particles
-        reach = 2.0 * p.smoothing_length
         if self.pairs is not None:
-            offsets, index, built_at, radius = self.pairs
-            moved = p.position - built_at
-            if state.box.periodic:
-                moved -= state.box.lengths * np.round(moved / state.box.lengths)
-            d_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", moved, moved))))
-            if np.all(reach + 2.0 * d_max <= radius):
+            offsets, index, built_at, radius, _ = self.pairs
+            if skin_covers(p.position, built_at, kernel_lengths(state.box), p.smoothing_length,
+                           radius):
                 return offsets, index
-        radius = reach * (1.0 + self.spec.neighbour_skin)
+        radius = 2.0 * p.smoothing_length * (1.0 + self.spec.neighbour_skin)
         offsets, index, _, order = neighbour_list(p.position, radius, state.box)
         state.cell_order = order
-        self.pairs = (offsets, index, p.position.copy(), radius)
+        self.handed_order = order
+        self.pairs = (offsets, index, p.position.copy(), radius, p.ids.copy())
         self.builds += 1
         return offsets, index
 
