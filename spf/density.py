@@ -1,7 +1,9 @@
 """SPH density and smoothing lengths.
 
 Density (Tittley et al. 2001 eq. 2 with the run's symmetrisation, the self term included):
-    rho_i = sum_j m_j W_ij,     W_ii = W(0, h_i) for every symmetrisation.
+    rho_i = sum_j m_j W_ij,     W_ii = W(0, h_i) for every symmetrisation
+(``density_estimate = "symmetrised"``, the default), or the gather estimate with i's own
+smoothing length, rho_i = sum_j m_j W(r_ij, h_i) (``"gather"``, as in most modern codes).
 
 Smoothing lengths, two modes:
 - ``hydra``: once per step, from the neighbour count of the previous step (Thacker et al. 2000
@@ -9,8 +11,10 @@ Smoothing lengths, two modes:
   h_new = h_old (1 - a + a s); then h >= h_min.
 - ``exact``: per particle, 2h_i placed midway between the distances of the N_SPH-th and the
   (N_SPH+1)-th nearest particle (counting i itself), so exactly N_SPH lie inside 2h_i.
-N_neigh counts the particles within 2h_i *including i itself* (so N_neigh = N_SPH for the
-N_SPH-1 nearest others); the paper does not say, and the choice shifts h by ~0.6 %.
+N_neigh counts, i itself included, the particles within 2h_i (``neighbour_count = "support"``,
+the default, so N_neigh = N_SPH for the N_SPH-1 nearest others) or those with W_ij > 0 under
+the run's symmetrisation (``"interacting"``); the paper does not say, and the first choice
+shifts h by ~0.6 % against excluding i.
 """
 
 import functools
@@ -21,15 +25,19 @@ from scipy.spatial import cKDTree
 
 from .kernels import kernel_w
 from .neighbours import periodic_delta
-from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr, pair_w
+from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr_held, pair_support2, pair_w
 
 SMOOTHING_MODES = ("hydra", "exact")
+NEIGHBOUR_COUNTS = {"support": 0, "interacting": 1}  # spf.physics.Hydro.neighbour_count
+DENSITY_ESTIMATES = {"symmetrised": 0, "gather": 1}  # spf.physics.Hydro.density_estimate
+COUNT_SUPPORT, COUNT_INTERACTING = 0, 1
+ESTIMATE_SYMMETRISED, ESTIMATE_GATHER = 0, 1
 
 
 @functools.lru_cache(maxsize=None)
-def _density_loop(symmetrisation, kernel):
-    """The density loop with symmetrisation and kernel frozen at compile time (as integers
-    they cost ~70 % more per pair in the innermost loop, measured)."""
+def _density_loop(symmetrisation, kernel, counting, estimate):
+    """The density loop with its switches frozen at compile time (symmetrisation and kernel as
+    integers cost ~70 % more per pair in the innermost loop, measured)."""
 
     @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
           error_model="numpy")
@@ -49,10 +57,16 @@ def _density_loop(symmetrisation, kernel):
                 dy = periodic_delta(yi - position[j, 1], lengths[1])
                 dz = periodic_delta(zi - position[j, 2], lengths[2])
                 r2 = dx * dx + dy * dy + dz * dz
-                count += 1 if r2 < reach2 else 0
+                if counting == COUNT_SUPPORT:
+                    count += 1 if r2 < reach2 else 0
+                else:
+                    count += 1 if r2 < pair_support2(hi, h[j], symmetrisation) else 0
                 # no test of the pair's reach: the kernel is 0 beyond it, and a branch here
                 # would stop the loop vectorising
-                rho += mass[j] * pair_w(r2 ** 0.5, hi, h[j], symmetrisation, kernel)
+                if estimate == ESTIMATE_SYMMETRISED:
+                    rho += mass[j] * pair_w(r2 ** 0.5, hi, h[j], symmetrisation, kernel)
+                else:
+                    rho += mass[j] * kernel_w(r2 ** 0.5, hi, kernel)
             density[i] = rho
             neighbour_count[i] = count
 
@@ -60,26 +74,30 @@ def _density_loop(symmetrisation, kernel):
 
 
 def density_sum(position, mass, h, offsets, index, lengths, symmetrisation, kernel,
-                density, neighbour_count):
-    """rho_i = m_i W(0, h_i) + sum_{j in L(i)} m_j W_ij (symmetrised); neighbour_count[i] is
-    the number of particles within 2 h_i, i included (N_neigh of the hydra update).
+                density, neighbour_count, counting="support", estimate="symmetrised"):
+    """rho_i = m_i W(0, h_i) + sum_{j in L(i)} m_j W_ij (symmetrised; or W(r_ij, h_i) for
+    estimate="gather"); neighbour_count[i] is N_neigh of the hydra update, i included: the
+    particles within 2 h_i (counting="support") or with W_ij > 0 ("interacting").
 
     The pair list may hold pairs beyond the kernels' reach (a Verlet skin): they add nothing.
     lengths: periodic box edges, or inf for open boundaries (see neighbours.kernel_lengths).
     Sums are accumulated in a vectorised order: the same to round-off (~1e-15) as a serial sum.
     """
-    _density_loop(int(symmetrisation), int(kernel))(position, mass, h, offsets, index, lengths,
-                                                   density, neighbour_count)
+    _density_loop(int(symmetrisation), int(kernel), NEIGHBOUR_COUNTS[counting],
+                  DENSITY_ESTIMATES[estimate])(position, mass, h, offsets, index, lengths,
+                                               density, neighbour_count)
 
 
 @functools.lru_cache(maxsize=None)
-def _divergence_curl_loop(symmetrisation, kernel):
+def _divergence_curl_loop(symmetrisation, kernel, hold_by_group):
     @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
           error_model="numpy")
-    def loop(position, velocity, mass, density, h, offsets, index, lengths, divergence, curl):
+    def loop(position, velocity, mass, density, h, offsets, index, lengths, group, hold_group,
+             divergence, curl):
         n = position.shape[0]
         for i in prange(n):
             hi = h[i]
+            in_group = group[i] == hold_group if hold_by_group else True
             div = 0.0
             cx = 0.0
             cy = 0.0
@@ -92,7 +110,8 @@ def _divergence_curl_loop(symmetrisation, kernel):
                 r2 = dx * dx + dy * dy + dz * dz
                 r = r2 ** 0.5
                 inverse_r = 1.0 / r if r2 > 0.0 else 0.0  # coincident pair: no direction
-                g = pair_dwdr(r, hi, h[j], symmetrisation, kernel) * inverse_r
+                hold = in_group & (group[j] == hold_group) if hold_by_group else True
+                g = pair_dwdr_held(r, hi, h[j], symmetrisation, kernel, hold) * inverse_r
                 gx = g * dx
                 gy = g * dy
                 gz = g * dz
@@ -110,14 +129,19 @@ def _divergence_curl_loop(symmetrisation, kernel):
 
 
 def velocity_divergence_curl(position, velocity, mass, density, h, offsets, index, lengths,
-                             symmetrisation, kernel, divergence, curl):
+                             symmetrisation, kernel, divergence, curl, group=None,
+                             tc92_group=-1):
     """SPH estimates of div v and |curl v| (Monaghan 1992 eq. 4.1 form), for the Balsara switch.
 
     div v_i = -(1/rho_i) sum_j m_j v_ij . grad_i W_ij,
-    curl v_i = (1/rho_i) sum_j m_j v_ij x grad_i W_ij.
+    curl v_i = (1/rho_i) sum_j m_j v_ij x grad_i W_ij,
+    the gradient as in the forces (tc92_group >= 0: the TC92 hold only within that group).
     """
-    _divergence_curl_loop(int(symmetrisation), int(kernel))(
-        position, velocity, mass, density, h, offsets, index, lengths, divergence, curl)
+    by_group = tc92_group >= 0
+    tags = group if by_group else np.empty(0, dtype=np.int32)
+    _divergence_curl_loop(int(symmetrisation), int(kernel), by_group)(
+        position, velocity, mass, density, h, offsets, index, lengths, tags, int(tc92_group),
+        divergence, curl)
 
 
 def hydra_update(h, n_neigh, n_sph, h_min):

@@ -7,6 +7,7 @@ Energy (Monaghan 1992 eq. 3.7, per unit mass):
 Viscosity (Monaghan 1992 eq. 4.2), for v_ij . r_ij < 0:
     mu_ij = h_ij v_ij . r_ij / (r_ij^2 + eta^2 h_ij^2),
     Pi_ij = (-alpha cbar_ij mu_ij + beta mu_ij^2) / rhobar_ij,
+rhobar_ij the arithmetic mean of the densities (Monaghan's; geometric or harmonic optional),
 optionally times the mean Balsara (1995) factor (f_i + f_j)/2,
     f_i = |div v|_i / (|div v|_i + |curl v|_i + 1e-4 c_i/h_i).
 The signal speed for the time step is v_sig_ij = c_i + c_j - 3 min(0, v_ij . r_ij / r_ij)
@@ -20,35 +21,47 @@ import numpy as np
 from numba import njit, prange
 
 from .neighbours import periodic_delta
-from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr, pair_length
+from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr_held, pair_length
 
 BALSARA_EPSILON = 1e-4  # Balsara 1995: keeps f finite where div v and curl v both vanish
 
 
+VISCOSITY_DENSITIES = {"arithmetic": 0, "geometric": 1, "harmonic": 2}  # Hydro.viscosity_density
+RHOBAR_ARITHMETIC, RHOBAR_GEOMETRIC, RHOBAR_HARMONIC = 0, 1, 2
+
+
 @njit(cache=True, inline="always")
-def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta2, f_i, f_j):
+def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta2, f_i, f_j,
+                       viscosity_density):
     """Pi_ij (Monaghan 1992 eq. 4.2) times the mean Balsara factor (f_i + f_j)/2; 0 unless the
-    pair approaches (v_ij . r_ij < 0). rhobar = (rho_i + rho_j)/2, cbar = (c_i + c_j)/2.
+    pair approaches (v_ij . r_ij < 0). cbar = (c_i + c_j)/2; rhobar the arithmetic mean
+    (rho_i + rho_j)/2 (Monaghan's), the geometric sqrt(rho_i rho_j) or the harmonic
+    2 rho_i rho_j / (rho_i + rho_j), by ``viscosity_density`` (RHOBAR_*).
 
     Computed for every pair and selected (not branched), so that the force loop vectorises;
     a receding or coincident pair's value (possibly 0/0) is discarded by the select."""
     mu = h_ij * vdotr / (r2 + eta2 * h_ij * h_ij)
     cbar = 0.5 * (c_i + c_j)
-    rhobar = 0.5 * (rho_i + rho_j)
+    if viscosity_density == RHOBAR_GEOMETRIC:
+        rhobar = (rho_i * rho_j) ** 0.5
+    elif viscosity_density == RHOBAR_HARMONIC:
+        rhobar = 2.0 * rho_i * rho_j / (rho_i + rho_j)
+    else:
+        rhobar = 0.5 * (rho_i + rho_j)
     visc = (-alpha * cbar * mu + beta * mu * mu) / rhobar
     visc = visc * (0.5 * (f_i + f_j))
     return visc if vdotr < 0.0 else 0.0
 
 
 @functools.lru_cache(maxsize=None)
-def _force_loop(symmetrisation, kernel, split, balsara):
+def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_by_group):
     """The force loop with its switches frozen at compile time (see density._density_loop)."""
 
     @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
           error_model="numpy")
     def loop(position, velocity, mass, h, density, pressure_term, sound_speed, balsara_factor,
-             offsets, index, lengths, alpha, beta, eta2, acceleration, dudt, signal_speed,
-             viscous_acceleration):
+             offsets, index, lengths, alpha, beta, eta2, group, hold_group, acceleration, dudt,
+             signal_speed, viscous_acceleration):
         n = position.shape[0]
         for i in prange(n):
             hi = h[i]
@@ -62,6 +75,7 @@ def _force_loop(symmetrisation, kernel, split, balsara):
             rhoi = density[i]
             fi = balsara_factor[i] if balsara else 1.0
             pi_term = pressure_term[i]
+            in_group = group[i] == hold_group if hold_by_group else True
             ax = 0.0
             ay = 0.0
             az = 0.0
@@ -80,7 +94,8 @@ def _force_loop(symmetrisation, kernel, split, balsara):
                 # coincident pair: the gradient direction is undefined, the pair is skipped
                 inverse_r = 1.0 / r if r2 > 0.0 else 0.0
                 hj = h[j]
-                g = pair_dwdr(r, hi, hj, symmetrisation, kernel) * inverse_r
+                hold = in_group & (group[j] == hold_group) if hold_by_group else True
+                g = pair_dwdr_held(r, hi, hj, symmetrisation, kernel, hold) * inverse_r
                 vx = vxi - velocity[j, 0]
                 vy = vyi - velocity[j, 1]
                 vz = vzi - velocity[j, 2]
@@ -88,7 +103,8 @@ def _force_loop(symmetrisation, kernel, split, balsara):
                 cj = sound_speed[j]
                 fj = balsara_factor[j] if balsara else 1.0
                 visc = monaghan_viscosity(vdotr, r2, pair_length(hi, hj, symmetrisation), ci, cj,
-                                          rhoi, density[j], alpha, beta, eta2, fi, fj)
+                                          rhoi, density[j], alpha, beta, eta2, fi, fj,
+                                          viscosity_density)
                 # signal speed (Monaghan 1997) over the pairs the kernel reaches, maximised
                 # on the bit patterns: for v >= 0 they order as the values (and a NaN wins),
                 # and an integer maximum vectorises where a floating-point one does not
@@ -121,21 +137,29 @@ def _force_loop(symmetrisation, kernel, split, balsara):
 def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, balsara,
                  offsets, index, lengths, symmetrisation, kernel,
                  alpha, beta, eta2, acceleration, dudt, signal_speed,
-                 viscous_acceleration, split):
+                 viscous_acceleration, split, viscosity_density="arithmetic", group=None,
+                 tc92_group=-1):
     """Fill acceleration (N,3), dudt (N,), signal_speed (N,) (max over neighbours).
 
     If ``split`` is True, viscous_acceleration (N,3) receives the viscous part alone.
     ``balsara`` is the per-particle Balsara factor, or None for none (f = 1).
+    ``viscosity_density``: the rhobar of Pi_ij (VISCOSITY_DENSITIES). ``tc92_group`` >= 0 with
+    kernel cubic_spline_tc92: the Thomas & Couchman gradient only for pairs with both
+    particles in that group (``group``: the particles' tags), the plain M4 gradient elsewhere;
+    -1: everywhere.
     Sums are accumulated in a vectorised order: the same to round-off (~1e-15) as a serial
     sum, and each pair's force is still exactly antisymmetric.
     """
     pressure_term = pressure / (density * density)
     use_balsara = balsara is not None
     factor = balsara if use_balsara else np.empty(0)
-    _force_loop(int(symmetrisation), int(kernel), bool(split), use_balsara)(
+    by_group = tc92_group >= 0
+    tags = group if by_group else np.empty(0, dtype=np.int32)
+    _force_loop(int(symmetrisation), int(kernel), bool(split), use_balsara,
+                VISCOSITY_DENSITIES[viscosity_density], by_group)(
         position, velocity, mass, h, density, pressure_term, sound_speed, factor, offsets,
-        index, lengths, float(alpha), float(beta), float(eta2), acceleration, dudt,
-        signal_speed, viscous_acceleration)
+        index, lengths, float(alpha), float(beta), float(eta2), tags, int(tc92_group),
+        acceleration, dudt, signal_speed, viscous_acceleration)
 
 
 def balsara_factor(divergence, curl, sound_speed, h):

@@ -59,8 +59,10 @@ def kernel_f(q, kernel):
 
 
 @njit(cache=True, inline="always")
-def kernel_df(q, kernel):
-    """Derivative f'(q); dW/dr = f'(q)/(pi h^4) (selects, as kernel_f)."""
+def kernel_df_held(q, kernel, hold):
+    """Derivative f'(q); dW/dr = f'(q)/(pi h^4) (selects, as kernel_f). ``hold`` switches the
+    Thomas & Couchman hold of cubic_spline_tc92 on (True) or off (False, the plain M4
+    gradient), pair by pair (spf.physics.Hydro.tc92_group); other kernels ignore it."""
     if kernel == KERNEL_WENDLAND_C2:
         t = 1.0 - 0.5 * q
         df = -6.5625 * q * t * t * t
@@ -70,8 +72,15 @@ def kernel_df(q, kernel):
         inner = -3.0 * q + 2.25 * q * q
         df = inner if q < 1.0 else outer
         if kernel == KERNEL_CUBIC_SPLINE_TC92:
-            df = -1.0 if q < 2.0 / 3.0 else df  # f'(2/3) = -3(2/3) + 2.25(2/3)^2 = -1
+            # f'(2/3) = -3(2/3) + 2.25(2/3)^2 = -1
+            df = -1.0 if (q < 2.0 / 3.0) & hold else df
     return df if q < 2.0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def kernel_df(q, kernel):
+    """Derivative f'(q); dW/dr = f'(q)/(pi h^4) (selects, as kernel_f)."""
+    return kernel_df_held(q, kernel, True)
 
 
 @njit(cache=True, inline="always")
@@ -84,6 +93,12 @@ def kernel_w(r, h, kernel):
 def kernel_dwdr(r, h, kernel):
     """dW/dr (r, h) = f'(r/h) / (pi h^4)."""
     return kernel_df(r / h, kernel) / (np.pi * h * h * h * h)
+
+
+@njit(cache=True, inline="always")
+def kernel_dwdr_held(r, h, kernel, hold):
+    """dW/dr with the TC92 hold switched by ``hold`` (see kernel_df_held)."""
+    return kernel_df_held(r / h, kernel, hold) / (np.pi * h * h * h * h)
 
 
 @njit(cache=True)

@@ -8,6 +8,10 @@ is silent (marked "inferred"); the run records every value.
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from .density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS
+from .hydro import VISCOSITY_DENSITIES
 from .kernels import kernel_id
 from .symmetrisation import symmetrisation_id
 
@@ -26,6 +30,18 @@ class Hydro:
     adiabatic: False holds u fixed (isothermal relaxation of glasses and clumps).
     neighbour_skin: the pair list is built to 2h (1 + skin) and reused while the particles'
         motion stays inside the skin (0 rebuilds every step; results agree to round-off).
+
+    Choices the paper does not state (defaults: spf's original ones, which hydra's own are
+    believed to be):
+    neighbour_count: N_neigh of the h update, i included: ``support`` (particles within 2 h_i)
+        or ``interacting`` (pairs with W_ij > 0 under the run's symmetrisation).
+    density_estimate: ``symmetrised`` (rho_i = sum_j m_j W_ij, the paper's eq. 2 read with the
+        force symmetrisation) or ``gather`` (rho_i = sum_j m_j W(r_ij, h_i)).
+    viscosity_density: rhobar_ij in Pi_ij: ``arithmetic`` (rho_i + rho_j)/2 (Monaghan 1992),
+        ``geometric`` sqrt(rho_i rho_j) or ``harmonic`` 2 rho_i rho_j/(rho_i + rho_j).
+    tc92_group: with kernel ``cubic_spline_tc92``, -1 applies the Thomas & Couchman gradient to
+        every pair; a group tag g >= 0 (Particles.group) only to pairs with both particles in
+        group g, every other pair taking the plain M4 gradient.
     """
 
     symmetrisation: str = "arithmetic"
@@ -43,10 +59,28 @@ class Hydro:
     adiabatic: bool = True
     split_viscosity: bool = False
     neighbour_skin: float = 0.1
+    neighbour_count: str = "support"
+    density_estimate: str = "symmetrised"
+    viscosity_density: str = "arithmetic"
+    tc92_group: int = -1
 
     def __post_init__(self):
         symmetrisation_id(self.symmetrisation)
         kernel_id(self.kernel)
+        for name, valid in (("neighbour_count", NEIGHBOUR_COUNTS),
+                            ("density_estimate", DENSITY_ESTIMATES),
+                            ("viscosity_density", VISCOSITY_DENSITIES)):
+            if getattr(self, name) not in valid:
+                raise ValueError(f"unknown Hydro.{name} {getattr(self, name)!r}; valid: "
+                                 f"{', '.join(valid)}")
+        if (isinstance(self.tc92_group, bool) or not isinstance(self.tc92_group, (int, np.integer))
+                or self.tc92_group < -1):
+            raise ValueError(f"Hydro.tc92_group must be -1 (every pair) or a group tag >= 0, "
+                             f"got {self.tc92_group!r}")
+        if self.tc92_group >= 0 and self.kernel != "cubic_spline_tc92":
+            raise ValueError(f"Hydro.tc92_group = {self.tc92_group} selects where the Thomas & "
+                             f"Couchman gradient applies; it needs kernel 'cubic_spline_tc92', "
+                             f"got {self.kernel!r}")
         if self.smoothing not in ("hydra", "exact"):
             raise ValueError(f"unknown smoothing {self.smoothing!r}; valid: hydra, exact")
         if not (int(self.n_sph) == self.n_sph and self.n_sph >= 2):

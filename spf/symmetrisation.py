@@ -12,7 +12,7 @@ For ``kernel`` averaging the viscosity still needs one pair length; it uses the 
 
 from numba import njit
 
-from .kernels import kernel_dwdr, kernel_w
+from .kernels import kernel_dwdr, kernel_dwdr_held, kernel_w
 
 # Floating-point licence of the pair loops: reassociation (so that sums vectorise) and fused
 # multiply-adds; results equal a serial sum to round-off (~1e-15 relative), are the same on
@@ -70,3 +70,23 @@ def pair_dwdr(r, h_i, h_j, symmetrisation, kernel):
     if symmetrisation == SYMMETRISATION_KERNEL:
         return 0.5 * (kernel_dwdr(r, h_i, kernel) + kernel_dwdr(r, h_j, kernel))
     return kernel_dwdr(r, pair_length(h_i, h_j, symmetrisation), kernel)
+
+
+@njit(cache=True, inline="always")
+def pair_dwdr_held(r, h_i, h_j, symmetrisation, kernel, hold):
+    """pair_dwdr with the TC92 hold switched for this pair (kernels.kernel_df_held)."""
+    if symmetrisation == SYMMETRISATION_KERNEL:
+        return 0.5 * (kernel_dwdr_held(r, h_i, kernel, hold)
+                      + kernel_dwdr_held(r, h_j, kernel, hold))
+    return kernel_dwdr_held(r, pair_length(h_i, h_j, symmetrisation), kernel, hold)
+
+
+@njit(cache=True, inline="always")
+def pair_support2(h_i, h_j, symmetrisation):
+    """Squared reach of W_ij: W_ij > 0 exactly for r^2 below it, (2 max(h_i, h_j))^2 for
+    kernel averaging, (2 h_ij)^2 otherwise (every kernel here is positive for q < 2)."""
+    if symmetrisation == SYMMETRISATION_KERNEL:
+        h = h_i if h_i > h_j else h_j
+    else:
+        h = pair_length(h_i, h_j, symmetrisation)
+    return 4.0 * h * h

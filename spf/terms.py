@@ -93,7 +93,8 @@ class HydroTerm:
         lengths = kernel_lengths(state.box)
         n_neigh = np.empty(p.n)  # N_neigh includes i itself
         density_sum(p.position, p.mass, h, offsets, index, lengths,
-                    self.symmetrisation, self.kernel, p.density, n_neigh)
+                    self.symmetrisation, self.kernel, p.density, n_neigh,
+                    spec.neighbour_count, spec.density_estimate)
         state.per_particle["n_neigh"] = n_neigh
         gamma = spec.gamma
         p.pressure = (gamma - 1.0) * p.density * internal_energy
@@ -103,7 +104,7 @@ class HydroTerm:
             curl = np.empty(p.n)
             velocity_divergence_curl(p.position, velocity, p.mass, p.density, h, offsets, index,
                                      lengths, self.symmetrisation, self.kernel,
-                                     divergence, curl)
+                                     divergence, curl, p.group, spec.tc92_group)
             balsara = balsara_factor(divergence, curl, sound_speed, h)
         else:
             balsara = None
@@ -114,7 +115,8 @@ class HydroTerm:
         hydro_forces(p.position, velocity, p.mass, h, p.density, p.pressure, sound_speed,
                      balsara, offsets, index, lengths, self.symmetrisation,
                      self.kernel, spec.alpha, spec.beta, spec.eta2, acceleration, dudt,
-                     signal_speed, viscous, spec.split_viscosity)
+                     signal_speed, viscous, spec.split_viscosity, spec.viscosity_density,
+                     p.group, spec.tc92_group)
         state.acceleration += acceleration
         if spec.adiabatic:
             state.dudt += dudt

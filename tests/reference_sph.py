@@ -82,10 +82,16 @@ def pair_w(r, h_i, h_j, symmetrisation, kernel="cubic_spline"):
     return w(r, mean_length(h_i, h_j, symmetrisation), kernel)
 
 
-def pair_dwdr(r, h_i, h_j, symmetrisation, kernel="cubic_spline"):
+def pair_dwdr(r, h_i, h_j, symmetrisation, kernel="cubic_spline", tc92_pairs=None):
+    """dW_ij/dr; with kernel cubic_spline_tc92 and a boolean ``tc92_pairs``, the pairs outside
+    it take the plain M4 gradient (spf.physics.Hydro.tc92_group)."""
     if symmetrisation == "kernel":
-        return 0.5 * (dwdr(r, h_i, kernel) + dwdr(r, h_j, kernel))
-    return dwdr(r, mean_length(h_i, h_j, symmetrisation), kernel)
+        value = 0.5 * (dwdr(r, h_i, kernel) + dwdr(r, h_j, kernel))
+    else:
+        value = dwdr(r, mean_length(h_i, h_j, symmetrisation), kernel)
+    if tc92_pairs is None or kernel != "cubic_spline_tc92":
+        return value
+    return np.where(tc92_pairs, value, pair_dwdr(r, h_i, h_j, symmetrisation, "cubic_spline"))
 
 
 def separations(position, lengths=None):
@@ -96,13 +102,26 @@ def separations(position, lengths=None):
     return d, np.sqrt(np.einsum("ijk,ijk->ij", d, d))
 
 
-def density_reference(position, mass, h, symmetrisation, kernel="cubic_spline", lengths=None):
-    """(rho, N_neigh) by direct summation over all pairs."""
+def density_reference(position, mass, h, symmetrisation, kernel="cubic_spline", lengths=None,
+                      counting="support", estimate="symmetrised"):
+    """(rho, N_neigh) by direct summation over all pairs.
+
+    estimate: ``symmetrised`` rho_i = sum_j m_j W_ij + m_i W(0, h_i); ``gather`` with
+    W(r_ij, h_i). counting, i itself included: ``support`` the j with r_ij < 2 h_i;
+    ``interacting`` the j with W_ij > 0 (symmetrised W_ij, whatever the estimate).
+    """
     _, r = separations(position, lengths)
     wij = pair_w(r, h[:, None], h[None, :], symmetrisation, kernel)
-    np.fill_diagonal(wij, 0.0)
-    rho = wij @ mass + mass * w(0.0, h, kernel)
-    n_neigh = np.sum(r < SUPPORT * h[:, None], axis=1)  # the diagonal r = 0 counts i itself
+    if estimate == "gather":
+        weights = w(r, h[:, None] * np.ones_like(r), kernel)
+    else:
+        weights = wij.copy()
+    np.fill_diagonal(weights, 0.0)
+    rho = weights @ mass + mass * w(0.0, h, kernel)
+    if counting == "interacting":
+        n_neigh = np.sum(wij > 0.0, axis=1)  # the diagonal W_ii > 0 counts i itself
+    else:
+        n_neigh = np.sum(r < SUPPORT * h[:, None], axis=1)  # the diagonal r = 0 counts i
     return rho, n_neigh
 
 
@@ -122,7 +141,8 @@ def monaghan_pi(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta2,
 
 def hydro_reference(position, velocity, mass, h, density, pressure, sound_speed,
                     symmetrisation, kernel="cubic_spline", alpha=1.0, beta=2.0, eta2=0.01,
-                    balsara=None, lengths=None, viscosity_density="arithmetic"):
+                    balsara=None, lengths=None, viscosity_density="arithmetic",
+                    tc92_pairs=None):
     """(acceleration, du/dt, signal speed, scale) by direct summation over all pairs i != j:
 
     dv_i/dt = -sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2 + Pi_ij) dW_ij/dr (x_i - x_j)/r_ij
@@ -130,7 +150,8 @@ def hydro_reference(position, velocity, mass, h, density, pressure, sound_speed,
     v_sig,i = max(2 c_i, max over pairs inside the kernel's support of
                   c_i + c_j - 3 min(0, v_ij . x_ij / r_ij))   (Monaghan 1997)
     scale = (sum_j |acceleration term|, sum_j |du/dt term|) per particle: the size of the
-    round-off of sums whose terms cancel.
+    round-off of sums whose terms cancel. rhobar_ij in Pi_ij by ``viscosity_density``;
+    ``tc92_pairs`` (boolean N x N) as in pair_dwdr.
     """
     n = len(mass)
     d, r = separations(position, lengths)
@@ -138,7 +159,7 @@ def hydro_reference(position, velocity, mass, h, density, pressure, sound_speed,
     vdotr = np.einsum("ijk,ijk->ij", v, d)
     hi, hj = h[:, None], h[None, :]
     h_ij = mean_length(hi, hj, symmetrisation)
-    grad = pair_dwdr(r, hi, hj, symmetrisation, kernel)
+    grad = pair_dwdr(r, hi, hj, symmetrisation, kernel, tc92_pairs)
     off_diagonal = ~np.eye(n, dtype=bool)
     safe_r = np.where(off_diagonal, r, 1.0)
     f = np.ones(n) if balsara is None else balsara

@@ -14,7 +14,7 @@ import pytest
 
 import reference_sph as ref
 from spf.density import density_sum, hydra_update, velocity_divergence_curl
-from spf.hydro import balsara_factor, hydro_forces, monaghan_viscosity
+from spf.hydro import VISCOSITY_DENSITIES, balsara_factor, hydro_forces, monaghan_viscosity
 from spf.integrator import run
 from spf.kernels import KERNELS, kernel_id
 from spf.neighbours import kernel_lengths, neighbour_list
@@ -84,10 +84,11 @@ PAIR = dict(r2=0.25, h_ij=0.5, c_i=1.0, c_j=3.0, rho_i=1.0, rho_j=3.0, alpha=1.0
 PI_APPROACHING = 20100.0 / 10201.0
 
 
-def engine_pi(vdotr, f_i=1.0, f_j=1.0, **changes):
+def engine_pi(vdotr, f_i=1.0, f_j=1.0, viscosity_density="arithmetic", **changes):
     q = {**PAIR, **changes}
     return monaghan_viscosity(vdotr, q["r2"], q["h_ij"], q["c_i"], q["c_j"], q["rho_i"],
-                              q["rho_j"], q["alpha"], q["beta"], q["eta2"], f_i, f_j)
+                              q["rho_j"], q["alpha"], q["beta"], q["eta2"], f_i, f_j,
+                              VISCOSITY_DENSITIES[viscosity_density])
 
 
 def test_viscosity_approaching_pair_hand_value():
