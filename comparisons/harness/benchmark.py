@@ -43,14 +43,20 @@ SCALING_TILES = ((2, 1, 1), (2, 2, 2), (3, 3, 3), (4, 4, 4), (6, 6, 6))  # 8,192
 STEP_SPEED = 0.3  # random velocities, in units of the sound speed (u = 1, gamma = 5/3)
 
 
-def _best(function, repeats):
+def _best(function, repeats, clock=time.perf_counter):
     function()
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         function()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times)
+
+
+def _best_cpu(function, repeats):
+    """Best CPU time of the process (all threads): on a loaded machine, a one-thread run's
+    CPU time still measures the work, where its wall time measures the queue as well."""
+    return _best(function, repeats, time.process_time)
 
 
 def _glass(tiles):
@@ -93,17 +99,18 @@ def engine_benchmark(tiles=3, n_sph=52, symmetrisation="arithmetic", repeats=3):
         hydro_forces(position, velocity, mass, h, rho, pressure, cs, None, offsets, index,
                      lengths, sym, kern, 1.0, 2.0, 0.01, acc, dudt, vsig, empty, False)
 
-    t_search = _best(lambda: neighbour_list(position, 2 * h, box), repeats)
-    t_density = _best(density, repeats)
-    t_forces = _best(forces, repeats)
-    return {"n_particles": n, "pairs_stored": pairs, "pairs_per_particle": pairs / n,
-            "symmetrisation": symmetrisation,
-            "neighbour_search_s": t_search, "density_s": t_density, "forces_s": t_forces,
-            "search_ns_per_pair": 1e9 * t_search / pairs,
-            "density_ns_per_pair": 1e9 * t_density / pairs,
-            "forces_ns_per_pair": 1e9 * t_forces / pairs,
-            "density_ns_per_interaction": 2e9 * t_density / pairs,
-            "forces_ns_per_interaction": 2e9 * t_forces / pairs}
+    search = lambda: neighbour_list(position, 2 * h, box)  # noqa: E731
+    result = {"n_particles": n, "pairs_stored": pairs, "pairs_per_particle": pairs / n,
+              "symmetrisation": symmetrisation}
+    for name, function in (("search", search), ("density", density), ("forces", forces)):
+        wall = _best(function, repeats)
+        cpu = _best_cpu(function, repeats)
+        result[f"{name}_s"] = wall
+        result[f"{name}_ns_per_pair"] = 1e9 * wall / pairs
+        result[f"{name}_cpu_ns_per_pair"] = 1e9 * cpu / pairs
+    for name in ("density", "forces"):
+        result[f"{name}_ns_per_interaction"] = 2.0 * result[f"{name}_ns_per_pair"]
+    return result
 
 
 def p3m_benchmark(repeats=3):
@@ -128,14 +135,17 @@ def p3m_benchmark(repeats=3):
     r_cut = cutoff * split_radius
     kid, length = kernel_length(g.softening_kernel, g.softening)
     short_pairs = len(cKDTree(pos, boxsize=side).query_pairs(r_cut, output_type="ndarray"))
-    t_total = _best(lambda: accelerations(pos, mass, g.softening, method="p3m", box=side,
-                                          softening_kernel=g.softening_kernel, G=g.G), repeats)
+    total = lambda: accelerations(pos, mass, g.softening, method="p3m", box=side,  # noqa: E731
+                                  softening_kernel=g.softening_kernel, G=g.G)
+    t_total = _best(total, repeats)
+    t_total_cpu = _best_cpu(total, repeats)
     t_mesh = 2 * _best(lambda: mesh_long_range(pos, mass, side, n_mesh, split_radius, g.G,
                                                get_num_threads(), False), repeats)
     t_short = _best(lambda: short_range(pos, mass, side, split_radius, r_cut, g.G, kid, length,
                                         False), repeats)
     return {"p3m_particles": len(mass), "p3m_short_range_pairs": short_pairs,
-            "p3m_s": t_total, "p3m_meshes_s": t_mesh, "p3m_short_range_s": t_short,
+            "p3m_s": t_total, "p3m_cpu_s": t_total_cpu, "p3m_meshes_s": t_mesh,
+            "p3m_short_range_s": t_short,
             "p3m_short_range_ns_per_pair": 1e9 * t_short / short_pairs}
 
 
@@ -158,28 +168,34 @@ def step_benchmark(tiles=(3, 3, 3), steps=5, skins=(None, 0.0)):
         spec = Hydro() if skin is None else Hydro(neighbour_skin=skin)
         label = "default_skin" if skin is None else f"skin_{skin:g}"
         run(particles, box, [spec], t_end=1e3, n_steps=2, progress=False)  # warm-up
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = run(particles, box, [spec], t_end=1e3, n_steps=steps, progress=False)
         wall = time.perf_counter() - start
+        cpu = time.process_time() - start_cpu
         out[f"step_s_{label}"] = wall / result.steps
+        out[f"step_cpu_s_{label}"] = cpu / result.steps
         out[f"updates_per_s_{label}"] = particles.n * result.steps / wall
     return out
 
 
 def scaling_benchmark(steps=3):
     """Step time (default settings) against N over SCALING_TILES; the index of a power law."""
-    n, t = [], []
+    n, t, t_cpu = [], [], []
     for tiles in SCALING_TILES:
         particles, box = _moving_glass(tiles)
         spec = Hydro()
         run(particles, box, [spec], t_end=1e3, n_steps=1, progress=False)  # warm-up
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         result = run(particles, box, [spec], t_end=1e3, n_steps=steps, progress=False)
         n.append(particles.n)
         t.append((time.perf_counter() - start) / result.steps)
-        print(f"  N = {particles.n:>8}: {t[-1]:.4f} s per step", flush=True)
+        t_cpu.append((time.process_time() - start_cpu) / result.steps)
+        print(f"  N = {particles.n:>8}: {t[-1]:.4f} s per step ({t_cpu[-1]:.4f} s CPU)",
+              flush=True)
     index = float(np.polyfit(np.log(n), np.log(t), 1)[0])
-    return {"scaling_particles": n, "scaling_step_s": t, "scaling_index": index}
+    index_cpu = float(np.polyfit(np.log(n), np.log(t_cpu), 1)[0])
+    return {"scaling_particles": n, "scaling_step_s": t, "scaling_step_cpu_s": t_cpu,
+            "scaling_index": index, "scaling_index_cpu": index_cpu}
 
 
 def startup_benchmark():
