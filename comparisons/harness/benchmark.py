@@ -5,9 +5,9 @@
    loop, in ns per stored pair. The list stores each pair twice (once per side, as the loops
    visit it); ``*_ns_per_interaction`` divides by the pairs counted once, the unit SWIFT
    quotes. Lists are built to 2h (no skin), as they are counted.
-2. P3M gravity on the drag scenes' box (13,100 particles: comparisons.drag.setup), accelerations
-   only (as the Gravity term asks): the whole evaluation, its two meshes and its short-range
-   sum, with ns per short-range pair (pairs within r_cut, counted once).
+2. P3M gravity on a box like the drag scenes' (13,100 particles, p3m_box; no cache needed),
+   accelerations only (as the Gravity term asks): the whole evaluation, its two meshes and its
+   short-range sum, with ns per short-range pair (pairs within r_cut, counted once).
 3. A whole hydro step through spf.integrator.run on the glass with random velocities of 0.3 of
    the sound speed: particle updates per second, with the list reused as the skin allows
    (default settings) and rebuilt every step (neighbour_skin = 0, the worst case).
@@ -113,8 +113,19 @@ def engine_benchmark(tiles=3, n_sph=52, symmetrisation="arithmetic", repeats=3):
     return result
 
 
+def p3m_box(seed=0):
+    """The drag scenes' gravity problem without their cache: 13,000 particles at random in a
+    periodic (2 Mpc)^3 box and a 100-particle clump 5 kpc across, spline softening 72 kpc
+    (Tittley et al. 2001 sec. 4; comparisons.drag.setup), in Mpc and unit masses."""
+    rng = np.random.default_rng(seed)
+    side = 2.0
+    medium = rng.random((13_000, 3)) * side
+    clump = 0.2 * side + 0.005 * rng.standard_normal((100, 3))
+    return np.vstack([medium, clump]) % side, np.full(13_100, 1.0 / 13_100), side, 0.072
+
+
 def p3m_benchmark(repeats=3):
-    """P3M accelerations on the drag box: total, meshes, short range, ns per short-range pair."""
+    """P3M accelerations on a drag-like box: total, meshes, short range, ns per short-range pair."""
     from scipy.spatial import cKDTree
 
     from spf.gravity import accelerations
@@ -122,26 +133,19 @@ def p3m_benchmark(repeats=3):
     from spf.gravity.periodic_short_range import short_range
     from spf.gravity.softening import kernel_length
 
-    from ..drag import setup
-
-    p = setup.DragParams()
-    particles, box, _ = setup.initial_conditions(p)
-    g = setup.gravity(p)
-    side = float(box.lengths[0])
-    pos = np.mod(particles.position, side)
-    mass = particles.mass
+    pos, mass, side, softening = p3m_box()
     n_mesh, split_cells, cutoff = 64, 1.25, 6.0  # p3m_solver's defaults
     split_radius = split_cells * side / n_mesh
     r_cut = cutoff * split_radius
-    kid, length = kernel_length(g.softening_kernel, g.softening)
+    kid, length = kernel_length("spline", softening)
     short_pairs = len(cKDTree(pos, boxsize=side).query_pairs(r_cut, output_type="ndarray"))
-    total = lambda: accelerations(pos, mass, g.softening, method="p3m", box=side,  # noqa: E731
-                                  softening_kernel=g.softening_kernel, G=g.G)
+    total = lambda: accelerations(pos, mass, softening, method="p3m", box=side,  # noqa: E731
+                                  softening_kernel="spline")
     t_total = _best(total, repeats)
     t_total_cpu = _best_cpu(total, repeats)
-    t_mesh = 2 * _best(lambda: mesh_long_range(pos, mass, side, n_mesh, split_radius, g.G,
+    t_mesh = 2 * _best(lambda: mesh_long_range(pos, mass, side, n_mesh, split_radius, 1.0,
                                                get_num_threads(), False), repeats)
-    t_short = _best(lambda: short_range(pos, mass, side, split_radius, r_cut, g.G, kid, length,
+    t_short = _best(lambda: short_range(pos, mass, side, split_radius, r_cut, 1.0, kid, length,
                                         False), repeats)
     return {"p3m_particles": len(mass), "p3m_short_range_pairs": short_pairs,
             "p3m_s": t_total, "p3m_cpu_s": t_total_cpu, "p3m_meshes_s": t_mesh,
