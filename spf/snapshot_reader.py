@@ -7,12 +7,20 @@ list, or returns (particles, box, time, info). What is checked:
 - the file: exists, is a regular readable file, carries the HDF5 signature (at byte 0 or a
   user-block offset 512, 1024, ...), and opens (a truncated file does not);
 - the layout (GADGET-2 format 3 / SWIFT): a ``Header`` group; BoxSize (one or three finite
-  lengths; 0 with Periodic = 0 is an open domain, 0 otherwise is no usable box); one file per
-  snapshot; PartType0 (gas) and/or PartType1 (collisionless) and no other particle types;
-- every dataset in ``FIELDS`` (the one table of names, shapes and rules): the expected shape and
-  dtype kind, as many rows as Coordinates and as NumPart_ThisFile says, finite values, positive
-  masses, non-negative internal energy, smoothing length, density and pressure;
-- the particles: inside a periodic box, ids unique, at least one particle.
+  lengths; 0 with Periodic = 0 is an open domain, 0 otherwise is no usable box); PartType0 (gas)
+  and/or PartType1 (collisionless) and no other particle types;
+- a snapshot written as several files (NumFilesPerSnapshot = n > 1, named BASE.0.hdf5 ...
+  BASE.(n-1).hdf5 as GADGET and SWIFT write them): any one part, or BASE.hdf5, names them all;
+  every part must exist, say the same Time, BoxSize and NumFilesPerSnapshot, carry its own index
+  in ThisFile, and their NumPart_ThisFile must add up to NumPart_Total;
+- every dataset in ``FIELDS`` (the one table of names, shapes and rules), under its GADGET/spf
+  name or an alias (SWIFT's plural ``Densities``, ``InternalEnergies``, ...): the expected shape
+  and dtype kind, as many rows as Coordinates and as NumPart_ThisFile says, finite values,
+  positive masses, non-negative internal energy, smoothing length, density and pressure;
+- the particles: inside a periodic box, ids unique, at least one particle;
+- the Units group, where present (GADGET's UnitLength_in_cm, ... or SWIFT's "Unit length in cgs
+  (U_L)", ...): positive finite units; ``info["units"]`` is the file's unit system and
+  ``info["units_stated"]`` whether the file states one (``in_units`` converts to another).
 A required field that is missing is a problem unless ``defaults`` gives its value (the scene's
 stated default): ``info["notes"]`` then says which defaults were taken, for the run's log.
 Masses may instead come from the header's MassTable (the GADGET convention).
@@ -27,9 +35,9 @@ import numpy as np
 
 from .errors import InputError
 from .particles import PARTICLE_TYPE_COLLISIONLESS, PARTICLE_TYPE_GAS, Box, Particles
-from .units import UnitSystem
+from .snapshot_files import file_problem as _file_problem, snapshot_parts
+from .snapshot_units import file_units
 
-HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 PART_TYPES = {PARTICLE_TYPE_GAS: "PartType0", PARTICLE_TYPE_COLLISIONLESS: "PartType1"}
 MAX_PROBLEMS_PER_FILE = 30  # beyond this the rest is noise; the count of the rest is said
 
@@ -59,11 +67,14 @@ FIELDS = (
     Field("Coordinates", "position", 3, False, "any", BOTH, True),
     Field("Velocities", "velocity", 3, False, "any", BOTH, True),
     Field("Masses", "mass", 1, False, "positive", BOTH, True),
-    Field("InternalEnergy", "internal_energy", 1, False, "non_negative", GAS, True),
+    # SWIFT (since 0.9) names its gas fields in the plural; GADGET and spf in the singular
+    Field("InternalEnergy", "internal_energy", 1, False, "non_negative", GAS, True,
+          ("InternalEnergies",)),
     # 0 (or absent): computed by the engine at the start (spf.terms.HydroTerm)
-    Field("SmoothingLength", "smoothing_length", 1, False, "non_negative", GAS, False),
-    Field("Density", "density", 1, False, "non_negative", GAS, False),
-    Field("Pressure", "pressure", 1, False, "non_negative", GAS, False),
+    Field("SmoothingLength", "smoothing_length", 1, False, "non_negative", GAS, False,
+          ("SmoothingLengths",)),
+    Field("Density", "density", 1, False, "non_negative", GAS, False, ("Densities",)),
+    Field("Pressure", "pressure", 1, False, "non_negative", GAS, False, ("Pressures",)),
     Field("ParticleIDs", "ids", 1, True, "any", BOTH, False),
     Field("GroupIDs", "group", 1, True, "any", BOTH, False),
 )
@@ -75,43 +86,26 @@ def fields_of(particle_type):
     return [f for f in FIELDS if particle_type in f.types]
 
 
-def _file_problem(path):
-    """Why the path is not a readable HDF5 file (None if it looks like one)."""
-    if not path.exists():
-        return "does not exist"
-    if not path.is_file():
-        return "is not a regular file"
-    try:
-        size = path.stat().st_size
-        with open(path, "rb") as f:
-            if size == 0:
-                return "is empty (0 bytes), not an HDF5 file"
-            offset = 0
-            while offset + len(HDF5_SIGNATURE) <= size:
-                f.seek(offset)
-                if f.read(len(HDF5_SIGNATURE)) == HDF5_SIGNATURE:
-                    return None
-                offset = 512 if offset == 0 else 2 * offset
-    except OSError as error:
-        return f"cannot be read: {error.strerror or error}"
-    return "is not an HDF5 file (no HDF5 signature)"
-
-
 def _first(mask):
     return int(np.flatnonzero(mask)[0])
 
 
 class _Reader:
-    """Collects problems while reading one file; ``arrays`` holds what was read."""
+    """Collects problems while reading one file; ``arrays`` holds what was read, ``present``
+    which attributes the file itself gave (not a default), ``info`` what describes the file."""
 
-    def __init__(self, path, defaults):
+    def __init__(self, path, defaults, parts=1):
         self.path = path
         self.defaults = dict(defaults or {})
+        self.parts = parts  # how many files the snapshot is split over
         self.problems = []
         self.notes = []
         self.arrays = {}  # particle type -> {attribute: array}
+        self.present = {}  # particle type -> {attribute read from the file}
         self.box = None
         self.time = 0.0
+        self.header = {}
+        self.info = {}
 
     def problem(self, text):
         self.problems.append(f"{self.path}: {text}")
@@ -123,6 +117,7 @@ class _Reader:
             header = {}
         else:
             header = f["Header"].attrs
+            self.header = {k: header[k] for k in header}
             self._header(header)
         present = [t for t, name in PART_TYPES.items() if name in f]
         others = [name for name in f if name.startswith("PartType") and
@@ -130,17 +125,19 @@ class _Reader:
         for name in others:
             self.problem(f"{name} is not supported: spf reads gas (PartType0) and collisionless "
                          "(PartType1) particles")
-        if not present:
+        if not present and self.parts == 1:  # one part of several may hold none
             self.problem("no particles: neither PartType0 (gas) nor PartType1 (collisionless)")
         for ptype in present:
             self._group(f, ptype, header)
-        if self.arrays and not self.problems:
-            self._whole()
+        units, stated, problem = file_units(f)
+        if problem:
+            self.problem(problem)
+        self.info = {"units": units, "units_stated": stated,
+                     "parameters": _attrs(f, "Parameters"), "code": _attrs(f, "Code"),
+                     "group_names": _group_names(header.get("GroupNames", "{}")
+                                                 if hasattr(header, "get") else "{}")}
 
     def _header(self, header):
-        if "NumFilesPerSnapshot" in header and int(np.ravel(header["NumFilesPerSnapshot"])[0]) != 1:
-            self.problem(f"NumFilesPerSnapshot = {header['NumFilesPerSnapshot']}: snapshots split "
-                         "over several files are not supported")
         if "Time" in header:
             time = np.ravel(header["Time"]).astype(np.float64)
             if time.size != 1 or not np.isfinite(time[0]):
@@ -186,6 +183,8 @@ class _Reader:
             return
         _, coordinates = self._dataset(group, FIELDS[0])
         if not isinstance(coordinates, h5py.Dataset):
+            if self.parts > 1 and not len(group):  # an empty group in one part of several
+                return
             self.problem(f"{gname} has no Coordinates dataset (N x 3 positions)")
             return
         n = coordinates.shape[0] if coordinates.ndim >= 1 else 0
@@ -193,37 +192,41 @@ class _Reader:
         if counts is not None and np.size(counts) > ptype and int(np.ravel(counts)[ptype]) != n:
             self.problem(f"Header NumPart_ThisFile[{ptype}] = {int(np.ravel(counts)[ptype])} but "
                          f"{gname}/Coordinates has {n} rows")
-        arrays = {}
+        arrays, present = {}, set()
         for field in fields_of(ptype):
-            value = self._field(group, gname, field, n, ptype, header)
+            value, given = self._field(group, gname, field, n, ptype, header)
             if value is not None:
                 arrays[field.attribute] = value
+            if given:
+                present.add(field.attribute)
         self.arrays[ptype] = arrays
+        self.present[ptype] = present
 
     def _field(self, group, gname, field, n, ptype, header):
+        """(value or None, whether the file gave it)."""
         name, dataset = self._dataset(group, field)
         where = f"{gname}/{name or field.dataset}"
         if dataset is None:
             return self._missing(gname, field, n, ptype, header)
         if not isinstance(dataset, h5py.Dataset):
             self.problem(f"{where} is not a dataset")
-            return None
+            return None, False
         shape = (n, 3) if field.components == 3 else (n,)
         if dataset.shape != shape:
             self.problem(f"{where} has shape {dataset.shape}, expected {shape}")
-            return None
+            return None, False
         kind = dataset.dtype.kind
         if field.integer and kind not in "iu":
             self.problem(f"{where} has dtype {dataset.dtype}, expected integers")
-            return None
+            return None, False
         if not field.integer and kind not in "fiu":
             self.problem(f"{where} has dtype {dataset.dtype}, expected floating-point numbers")
-            return None
+            return None, False
         try:
             value = dataset[...]
         except OSError as error:
             self.problem(f"{where} cannot be read (damaged file?): {error}")
-            return None
+            return None, False
         if not field.integer:
             value = value.astype(np.float64)
             bad = ~np.isfinite(value)
@@ -231,7 +234,7 @@ class _Reader:
                 index = _first(bad.reshape(n, -1).any(axis=1))
                 self.problem(f"{where}: {int(bad.sum())} values are not finite (first at "
                              f"particle {index}: {value[index].tolist()})")
-                return None
+                return None, False
             ok, text = RULES[field.rule]
             good = ok(value)
             if not np.all(good):
@@ -239,22 +242,22 @@ class _Reader:
                 self.problem(f"{where}: {int((~good).sum())} values are not {text} (first at "
                              f"particle {index}: {value[index].tolist()}); {field.attribute} "
                              f"must be {text}")
-                return None
-        return value
+                return None, False
+        return value, True
 
     def _missing(self, gname, field, n, ptype, header):
         if field.attribute == "mass":
             table = header.get("MassTable") if hasattr(header, "get") else None
             if table is not None and np.size(table) > ptype and float(np.ravel(table)[ptype]) > 0:
                 mass = float(np.ravel(table)[ptype])
-                return np.full(n, mass)
+                return np.full(n, mass), True
         if field.attribute in self.defaults:
             value = self.defaults[field.attribute]
             shown = f"{value:.6g}" if isinstance(value, (int, float)) else repr(value)
             self.notes.append(f"{self.path}: {gname} has no {field.dataset}; the scene's "
                               f"default {field.attribute} = {shown} was taken")
             return np.broadcast_to(np.asarray(value, dtype=np.float64),
-                                   (n, 3) if field.components == 3 else (n,)).copy()
+                                   (n, 3) if field.components == 3 else (n,)).copy(), False
         if field.required:
             extra = " (nor a MassTable entry)" if field.attribute == "mass" else ""
             self.problem(f"{gname} has no {field.dataset}{extra}, which this run needs and for "
@@ -262,10 +265,10 @@ class _Reader:
         elif field.attribute == "ids":
             self.notes.append(f"{self.path}: {gname} has no ParticleIDs; particles numbered in "
                               "file order")
-        return None
+        return None, False
 
-    def _whole(self):
-        """Checks across the particle types: count, ids, box."""
+    def whole(self):
+        """Checks across the particle types (and the parts): count, ids, box."""
         n_total = sum(len(a["position"]) for a in self.arrays.values())
         if n_total == 0:
             self.problem("holds no particles")
@@ -293,36 +296,109 @@ class _Reader:
                              f"{position[index].tolist()})")
 
 
-def _inspect(path, defaults):
-    path = Path(path)
-    reader = _Reader(path, defaults)
+def _attrs(f, name):
+    return dict(f[name].attrs) if name in f and isinstance(f[name], h5py.Group) else {}
+
+
+def _read_file(path, defaults, parts=1):
+    """One file read into a _Reader (its problems collected, never raised)."""
+    reader = _Reader(path, defaults, parts)
     problem = _file_problem(path)
     if problem:
         reader.problem(problem)
-        return reader, None
+        return reader
     try:
         f = h5py.File(path, "r")
     except OSError as error:
         reader.problem(f"cannot be opened as HDF5 (truncated or damaged?): "
                        f"{str(error).splitlines()[0]}")
-        return reader, None
-    return reader, f
+        return reader
+    with f:
+        try:
+            reader.read(f)
+        except (OSError, KeyError, TypeError, ValueError) as error:  # a damaged object
+            reader.problem(f"cannot be read (damaged file?): {type(error).__name__}: {error}")
+    return reader
+
+
+def _read(path, defaults):
+    """The snapshot at ``path`` (one file, or every part of a split one) as one _Reader whose
+    problems list everything found; the reader's ``files`` are the parts read."""
+    files, problems = snapshot_parts(Path(path))
+    if problems:
+        reader = _Reader(Path(path), defaults)
+        reader.problems = problems
+        reader.files = files
+        return reader
+    readers = [_read_file(part, defaults, len(files)) for part in files]
+    merged = readers[0] if len(readers) == 1 else _merge(readers, Path(path))
+    merged.files = files
+    if merged.arrays is not None and not merged.problems:
+        merged.whole()
+    return merged
+
+
+def _merge(readers, path):
+    """The parts of a split snapshot as one reader: their problems, or their arrays joined."""
+    first = readers[0]
+    merged = _Reader(path, first.defaults, len(readers))
+    merged.problems = [line for r in readers for line in r.problems]
+    merged.notes = sorted(set(line for r in readers for line in r.notes))
+    merged.box, merged.time, merged.info, merged.header = (first.box, first.time, first.info,
+                                                           first.header)
+    if merged.problems:
+        merged.arrays = None
+        return merged
+    merged.problems += _consistency(readers)
+    for ptype in PART_TYPES:
+        holding = [r for r in readers if ptype in r.arrays]
+        if not holding:
+            continue
+        names = [frozenset(r.present[ptype]) for r in holding]
+        if len(set(names)) > 1:
+            missing = sorted(set().union(*names) - set.intersection(*map(set, names)))
+            merged.problem(f"the parts of {PART_TYPES[ptype]} do not carry the same fields "
+                           f"({', '.join(missing)} only in some parts)")
+            continue
+        merged.arrays[ptype] = {a: np.concatenate([r.arrays[ptype][a] for r in holding])
+                                for a in holding[0].arrays[ptype]}
+        merged.present[ptype] = set(names[0])
+    if merged.problems:
+        merged.arrays = None
+    return merged
+
+
+def _consistency(readers):
+    """Problems between the parts of one snapshot: index, time, box, counts."""
+    first, lines = readers[0], []
+    for index, r in enumerate(readers):
+        this = r.header.get("ThisFile")
+        if this is not None and int(np.ravel(this)[0]) != index:
+            lines.append(f"{r.path}: Header ThisFile = {int(np.ravel(this)[0])}, but it is part "
+                         f"{index} by its name")
+        if r.time != first.time:
+            lines.append(f"{r.path}: Time = {r.time:g} but part 0 ({first.path}) says "
+                         f"{first.time:g}: not parts of one snapshot")
+        if r.box != first.box:
+            lines.append(f"{r.path}: BoxSize {r.box} differs from part 0's {first.box}")
+    total = first.header.get("NumPart_Total")
+    if total is not None:
+        high = first.header.get("NumPart_Total_HighWord", np.zeros(np.size(total)))
+        total = (np.ravel(total).astype(np.int64)
+                 + (np.ravel(high).astype(np.int64) << 32))[:len(PART_TYPES)]
+        found = [sum(len(r.arrays[t]["position"]) for r in readers if t in r.arrays)
+                 for t in PART_TYPES]
+        for ptype, (want, have) in enumerate(zip(total, found)):
+            if int(want) != have:
+                lines.append(f"{first.path}: NumPart_Total[{ptype}] = {int(want)} but the "
+                             f"{len(readers)} parts hold {have} {PART_TYPES[ptype]} particles")
+    return lines
 
 
 def snapshot_problems(path, defaults=None):
-    """Every problem of the file as an initial condition, one line each ([] if usable)."""
-    reader, f = _inspect(path, defaults)
-    if f is not None:
-        with f:
-            _safe_read(reader, f)
-    return _capped(reader.problems)
-
-
-def _safe_read(reader, f):
-    try:
-        reader.read(f)
-    except (OSError, KeyError, TypeError, ValueError) as error:  # a damaged object in the file
-        reader.problem(f"cannot be read (damaged file?): {type(error).__name__}: {error}")
+    """Every problem of the file (or split snapshot) as an initial condition, one line each
+    ([] if usable)."""
+    return _capped(_read(path, defaults).problems)
 
 
 def _capped(problems):
@@ -336,18 +412,15 @@ def read_initial_conditions(path, defaults=None):
     """(particles, box, time, info) from a checked file; InputError listing every problem.
 
     defaults: {Particles attribute: value} for fields the file may omit (the scene's stated
-    defaults); info holds units, parameters, code attributes and ``notes`` (defaults taken)."""
-    reader, f = _inspect(path, defaults)
-    if f is None:
-        raise InputError(reader.problems)
-    with f:
-        _safe_read(reader, f)
-        if reader.problems:
-            raise InputError(_capped(reader.problems))
-        info = {"units": _units(f), "notes": reader.notes,
-                "parameters": dict(f["Parameters"].attrs) if "Parameters" in f else {},
-                "code": dict(f["Code"].attrs) if "Code" in f else {}}
-        names = _group_names(f["Header"].attrs.get("GroupNames", "{}"))
+    defaults); info holds units (the file's UnitSystem) and units_stated, parameters, code
+    attributes, ``notes`` (defaults taken), ``files`` (the parts read) and ``present``
+    ({particle type: attributes the file gave}, the rest being defaults or zeros)."""
+    reader = _read(path, defaults)
+    if reader.problems:
+        raise InputError(_capped(reader.problems))
+    info = {**{k: v for k, v in reader.info.items() if k != "group_names"},
+            "notes": reader.notes, "files": [str(f) for f in reader.files],
+            "present": {t: sorted(a) for t, a in reader.present.items()}}
     columns, types = {}, []
     for ptype, arrays in reader.arrays.items():
         n = len(arrays["position"])
@@ -358,7 +431,8 @@ def read_initial_conditions(path, defaults=None):
         types.append(np.full(n, ptype, dtype=np.int32))
     try:
         particles = Particles(**{k: np.concatenate(v) for k, v in columns.items()},
-                              particle_type=np.concatenate(types), group_names=names)
+                              particle_type=np.concatenate(types),
+                              group_names=reader.info.get("group_names", {}))
     except ValueError as error:
         raise InputError(f"{path}: {error}") from None
     return particles, reader.box, reader.time, info
@@ -367,13 +441,6 @@ def read_initial_conditions(path, defaults=None):
 def read_snapshot(path):
     """Read one of spf's snapshots (or any file that passes the checks, with no defaults)."""
     return read_initial_conditions(path)
-
-
-def _units(f):
-    attrs = f["Units"].attrs if "Units" in f else {}
-    return UnitSystem(float(attrs.get("UnitLength_in_cm", 1.0)),
-                      float(attrs.get("UnitMass_in_g", 1.0)),
-                      float(attrs.get("UnitVelocity_in_cm_per_s", 1.0)), "from file")
 
 
 def _group_names(text):
