@@ -5,6 +5,10 @@ from spf.snapshot import git_revision
 
 
 def provenance_text(result, specs):
+    """spf's revision, scheme and run length; a scored snapshot of another code (harness/score.py)
+    carries its own ``stamp`` naming that code instead."""
+    if getattr(result, "stamp", None):
+        return result.stamp
     hydro = next((s for s in specs if isinstance(s, Hydro)), None)
     parts = [f"spf {git_revision()}", f"N = {result.particles.n}", f"t = {result.time:.4g}",
              f"steps = {result.steps}"]

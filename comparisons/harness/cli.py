@@ -1,4 +1,5 @@
-"""The ``spf`` command line: list scenes, run one, run the verification report.
+"""The ``spf`` command line: list scenes, run one, score another code's snapshots, run the
+verification report.
 
 Exit codes (one meaning each, also in ``spf --help`` and the README): 0 every check passed;
 1 a check failed; 2 usage or input error; 3 the numerics broke down; 4 an internal error (a bug).
@@ -15,6 +16,7 @@ EXIT_FAILED = 1
 EXIT_USAGE = 2
 EXIT_NUMERICS = 3
 EXIT_INTERNAL = 4
+SCORABLE_SCENES = ("sod", "sedov", "soundwave", "drag_decelerating")  # harness.score.SCORABLE
 
 EXIT_CODES = """exit codes:
   0  every check passed
@@ -100,6 +102,13 @@ def _run(args):
     _, checks, summary = run_scene(scene, _parse_sets(args.set), out, ic=args.ic,
                                    existing="clear" if args.overwrite else "refuse",
                                    force=args.force)
+    _print_checks(checks)
+    _out(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
+         f"{summary['n_particles']} particles -> {out}")
+    return EXIT_PASSED if summary["passed"] else EXIT_FAILED
+
+
+def _print_checks(checks):
     for c in checks:
         if c.judged:
             _out(f"{c.status()}  {c.check}: {c.measured:.6g} "
@@ -107,8 +116,33 @@ def _run(args):
         else:
             _out(f"INFO  {c.check}: {c.measured:.6g} {c.units}"
                  + (f" (+- {c.tolerance:.3g})" if c.tolerance == c.tolerance else ""))
-    _out(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
-         f"{summary['n_particles']} particles -> {out}")
+
+
+def _score(args):
+    from pathlib import Path
+
+    from .score import score
+
+    options = dict(resolution=args.resolution, time=args.time, code=args.code,
+                   code_version=args.code_version, units=args.units, initial=args.initial,
+                   overrides=_parse_sets(args.set))
+    if args.scene == "drag_decelerating":
+        from .score_drag import score_drag
+
+        options.pop("initial")
+        checks, summary = score_drag(args.snapshots, args.out, overwrite=args.overwrite,
+                                     ids=args.ids, group=args.group, **options)
+    else:
+        checks, summary = score(args.scene, args.snapshots, args.out, overwrite=args.overwrite,
+                                **options)
+    code = summary["code"]
+    _out(f"{args.scene}: {code['name']} {code['version']}".rstrip()
+         + (f" ({code['revision']})" if code.get("revision") else "")
+         + f", named by {code['source']}; resolution {summary['parameters']['resolution']}, "
+         f"t = {summary['time']:.6g}, {summary['n_particles']:,} particles")
+    _print_checks(checks)
+    out = Path(args.out) if args.out else Path("runs") / f"score_{args.scene}"
+    _out(f"{summary['judged_checks']} checks judged -> {out}")
     return EXIT_PASSED if summary["passed"] else EXIT_FAILED
 
 
@@ -220,6 +254,44 @@ def build_parser():
     p.add_argument("--force", action="store_true",
                    help="run even if the estimated memory, steps or work exceed the limits")
     p.set_defaults(func=_run)
+    p = command("score", help="judge another code's snapshots by a scene's own checks",
+                description="Read another SPH code's snapshot of a scene (GADGET/SWIFT HDF5 in "
+                            "either naming convention, one file or split over several, or a "
+                            "Phantom dump with the [phantom] extra), check that its box, "
+                            "particle count and time are the scene's, and judge it by the "
+                            "scene's own metrics, ceilings and verdicts, the rows 'spf run' "
+                            "gives spf. Writes metrics.json, results.csv and the scene's "
+                            "figure to --out. Sedov also needs the initial state (--initial). "
+                            "drag_decelerating takes the series of snapshots of one run.")
+    p.add_argument("snapshots", nargs="+", metavar="SNAPSHOT",
+                   help="the snapshot to judge (the one at the judged time is picked; one at "
+                        "t = 0 among them is the initial state)")
+    p.add_argument("--scene", required=True, choices=SCORABLE_SCENES,
+                   help="the scene the snapshot is of")
+    p.add_argument("--resolution", type=_positive_int, metavar="N",
+                   help="the scene's resolution (default: inferred from the particle count)")
+    p.add_argument("--time", type=float, metavar="T",
+                   help="judge at this time (default: the scene's t_end)")
+    p.add_argument("--initial", metavar="SNAPSHOT",
+                   help="the initial state the code started from (Sedov's energy change)")
+    p.add_argument("--code", metavar="NAME",
+                   help="the code's name (default: from the file's Code group)")
+    p.add_argument("--code-version", metavar="VERSION", help="the code's version")
+    p.add_argument("--units", metavar="UNITS",
+                   help="the snapshot's units: 'file' (its Units group; the default), 'scene' "
+                        "(the values are in the scene's units) or L_cm,M_g,V_cm_s")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="a scene parameter the judgement depends on (repeatable), e.g. "
+                        "--set alpha=0.8 for the sound wave's predicted damping")
+    p.add_argument("--ids", metavar="FILE",
+                   help="drag_decelerating: a text or .npy file of the clump's ParticleIDs "
+                        "(default: the particles with GroupIDs = 1)")
+    p.add_argument("--group", type=int, default=None, metavar="TAG",
+                   help="drag_decelerating: the GroupIDs tag of the clump (default 1)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/score_SCENE)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="clear an output folder that holds another run's files first")
+    p.set_defaults(func=_score)
     p = command("verify", help="run the verification report",
                 description="Run every scene of a tier and write DIR/results.csv (one row "
                             "per check), DIR/report.md and DIR/report.html. A stored run "

@@ -11,7 +11,7 @@ REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "r
             "metrics")
 OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
             "tier_figure", "case_is_judged", "discussion", "claims", "parameter_problems", "cost",
-            "box", "ic_defaults")
+            "box", "ic_defaults", "time_problems")
 
 
 @runtime_checkable
@@ -54,6 +54,8 @@ OptionalHooks = {
     "box": "box(p) -> spf.particles.Box: the box an initial-condition file must have",
     "ic_defaults": "ic_defaults(p) -> {attribute: value}: fields an initial-condition file "
                    "may omit (the run's log says when one was taken)",
+    "time_problems": "time_problems(p) -> [str]: why the metrics do not hold at t_end (spf "
+                     "score judges another code's snapshot at its time with them)",
 }
 
 

@@ -105,12 +105,17 @@ def parameter_problems(p):
             lines.append(f"resolution ({p.resolution}) must be a multiple of "
                          f"glass_n_per_side ({p.glass_n_per_side}) so that whole glass tiles "
                          "fill the unit box")
-    # The profiles reach 1.2 R (the L1 shell): it must fit inside the half box around the centre.
+    return lines + time_problems(p)
+
+
+def time_problems(p):
+    """The times at which the metrics hold: the profiles reach 1.2 R (the L1 shell), which must
+    fit inside the half box around the centre."""
     t_max = (0.5 / SHELL[1] / sedov.sedov_xi0(GAMMA)) ** 2.5 * (DENSITY / ENERGY) ** 0.5
     if p.t_end > t_max:
-        lines.append(f"t_end = {p.t_end:g} puts the shell r < {SHELL[1]:g} R beyond half "
-                     f"the unit box; valid: t_end <= {t_max:.4g}")
-    return lines
+        return [f"t_end = {p.t_end:g} puts the shell r < {SHELL[1]:g} R beyond half the unit "
+                f"box; valid: t_end <= {t_max:.4g}"]
+    return []
 
 
 def cost(p):
