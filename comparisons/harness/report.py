@@ -14,6 +14,7 @@ import io
 import os
 from pathlib import Path
 
+from . import cross_code
 from .claims import PAPER, VERIFICATION
 from .formatting import anchor, cell, number, table, value_with_error
 
@@ -94,6 +95,9 @@ def markdown(model):
                        "spf", "verdict", "evidence"],
                       [[c.title, c.reference, c.measured, _verdict_text(c.verdict),
                         f"[evidence](#{c.anchor})"] for c in group]), ""]
+    section = cross_code.markdown(model.get("cross_code", []))  # harness/cross_code.py
+    if section:
+        out += [section]
     if claims:
         out += ["## Evidence", ""]
         for c in claims:

@@ -28,7 +28,7 @@ import pandas as pd
 
 from ..common.checks import from_row, unjudged
 from ..common.jsonio import dumps, plain, write_atomic
-from . import report
+from . import cross_code, report
 from .claims import default_claims
 from .provenance import code_hash, revision
 from .registry import get_scene, scene_names
@@ -277,7 +277,8 @@ def judge(tier, planned, scenes, out, wall):
     real_runs = [s for s in runs if not s.get("figure_only")]
     return {"tier": tier, "rows": rows, "runs": real_runs, "figures": runs, "claims": claims,
             "discussions": discussions, "tables": tables, "notices": notices,
-            "provenance": provenance_lines(real_runs, wall)}
+            "provenance": provenance_lines(real_runs, wall),
+            "cross_code": cross_code.build(real_runs, rows)}
 
 
 def provenance_lines(runs, wall):
