@@ -216,7 +216,7 @@ def score_params(scene, overrides, resolution, time):
               for k, v in overrides.items()}
     if resolution is not None:
         parsed["resolution"] = resolution
-    if time is not None:
+    if time is not None and "t_end" in names:
         parsed["t_end"] = time
     values = {f.name: parameters.default_of(f) for f in dataclasses.fields(scene.Params)} | parsed
     lines = parameters.problems(scene.Params, values, scene.NAME)
@@ -267,6 +267,11 @@ def _box_text(box):
     return ("periodic " if box.periodic else "") + " x ".join(f"{s:g}" for s in box.size)
 
 
+def _at(p):
+    """Where in the scene's parameter space a check stands, in words."""
+    return f"at resolution {p.resolution}" if hasattr(p, "resolution") else "at its parameters"
+
+
 def geometry_problems(scene, p, snapshot, role="final"):
     """What makes the snapshot not the scene's at these parameters: box, count (and time for the
     final state), each line saying what was found and what was expected."""
@@ -277,12 +282,12 @@ def geometry_problems(scene, p, snapshot, role="final"):
             and np.allclose(snapshot.box.size, expected.size, rtol=BOX_RELATIVE_TOLERANCE, atol=0))
     if not same and not (snapshot.box.size is None and expected.size is None):
         lines.append(f"{snapshot.label}: the box is {_box_text(snapshot.box)} (in the scene's "
-                     f"units; units {snapshot.units}), but scene {scene.NAME} at resolution "
-                     f"{p.resolution} has {_box_text(expected)}")
+                     f"units; units {snapshot.units}), but scene {scene.NAME} {_at(p)} has "
+                     f"{_box_text(expected)}")
     n = scene.cost(p).particles
     if snapshot.particles.n != n:
         lines.append(f"{snapshot.label}: holds {snapshot.particles.n:,} particles, but scene "
-                     f"{scene.NAME} at resolution {p.resolution} has {n:,}")
+                     f"{scene.NAME} {_at(p)} has {n:,}")
     if role == "final" and not _same_time(snapshot.time, p.t_end):
         lines.append(f"{snapshot.label}: t = {snapshot.time:.6g}, but scene {scene.NAME} is "
                      f"judged at t = {p.t_end:.6g} (--time T judges at another time)")

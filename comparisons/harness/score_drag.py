@@ -1,0 +1,297 @@
+"""``spf score --scene drag_decelerating SNAPSHOT_SERIES...``: another code's run of the paper's
+decelerating clump (Tittley, Pearce & Couchman 2001 sets 2 and 3), judged by the paper's numbers.
+
+The series is one run's snapshots (any order; GADGET/SWIFT HDF5 or Phantom, as harness/score.py
+reads them), converted into the drag suite's units (Mpc, 1e10 Msun, km/s). The clump is found
+by its particle ids: those of ``--ids FILE`` (a text or .npy list), or those tagged
+``--group TAG`` (default comparisons.drag.setup.CLUMP = 1) in GroupIDs of the earliest snapshot
+that carries them (spf's initial conditions do; SWIFT does not write GroupIDs, so give spf's
+snapshot_0000 among the series, or --ids). Checked before judging: the box and the particle
+count are the scene's at the given parameters (``--set`` them as the run had them: velocity_kms,
+temperature_k, the density factors, ...), every snapshot holds every clump id, the last
+snapshot is at the scene's t_end = travel_mpc / velocity_kms (``--time`` sets travel_mpc), a
+snapshot at t = 0 has the clump moving at (velocity_kms, 0, 0), and at least MIN_FIT_POINTS
+snapshots lie after the transient the fit skips.
+
+Measured: V(t), the x-velocity of the clump's centre of mass in each snapshot; R_eff fitted to
+it through eq. 1 (comparisons.drag.analysis.deceleration_fit, reference.drag) for both readings
+of a0; h_clump, h_hot, h_ij from the final snapshot (analysis.smoothing_lengths) with spf's h at
+each particle's density where the file is not spf's (harness/score.py); and the paper's Table 1
+and 2 rows for this model (drag_decelerating.table_rows), compared within the combined error.
+The rows and their names are those of drag_decelerating.metrics that a snapshot series can
+give; the remora count and the correlation shell need the run's own per-step records and are
+not scored here.
+
+Built on today's comparisons/drag/analysis.py (deceleration_fit) and drag_decelerating.metrics:
+the drag suite's refactor (printed a0 as the primary reading, table_comparison) was on its own
+branch when this was written; READINGS and ``table_rows_for`` are the two places to follow it.
+"""
+
+import dataclasses
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from reference import drag as drag_law
+from spf.errors import InputError
+
+from ..common import checks as checks_module
+from ..common.jsonio import write_atomic, write_json
+from .outputs import RunFolder, move_into, output_path_problem
+from .registry import get_scene
+from .runner import SceneError, params_dict
+from .score import (code_label, geometry_problems, load_all, parse_units, score_params,
+                    scene_smoothing_length)
+
+SCENE = "drag_decelerating"
+# Two fitted parameters (R_eff and the nuisance V_0) whose errors are scaled by the residual
+# variance: at least three degrees of freedom, so five points after the transient.
+MIN_FIT_POINTS = 5
+# The scene launches the clump at exactly (V, 0, 0) (drag.setup.initial_conditions); a file
+# stores it to float32 precision at worst, so 1 % tells a wrong --set velocity_kms from rounding.
+LAUNCH_RELATIVE_TOLERANCE = 0.01
+# (row name, a0, how): the two readings of a0 as drag_decelerating.metrics names them today.
+READINGS = (("R_eff", drag_law.A0_SELF_CONSISTENT, "fit of V(t), a0 = 1e-10 cm"),
+            ("R_eff (printed a0)", drag_law.A0_PRINTED, "fit of V(t), a0 = 1e-9 cm"))
+
+
+def read_ids(path):
+    """Particle ids from a .npy file or a text file (whitespace- or comma-separated integers)."""
+    path = Path(path)
+    try:
+        values = (np.load(path) if path.suffix == ".npy"
+                  else np.array(path.read_text().replace(",", " ").split(), dtype=float))
+    except (OSError, ValueError) as error:
+        raise InputError(f"--ids {path}: cannot be read as a list of particle ids ({error})") \
+            from None
+    values = np.ravel(values)
+    if values.size == 0 or not np.all(np.isfinite(values)) or np.any(values != np.round(values)):
+        raise InputError(f"--ids {path}: expects whole-number particle ids, got "
+                         f"{values.size} values")
+    return np.unique(values.astype(np.int64))
+
+
+def clump_ids(snapshots, ids_file=None, group=None):
+    """The clump's ids: from --ids, else GroupIDs == group (default CLUMP) in the earliest
+    snapshot that carries GroupIDs."""
+    from ..drag import setup
+
+    if ids_file is not None:
+        return read_ids(ids_file), f"--ids {ids_file}"
+    tag = setup.CLUMP if group is None else group
+    tagged = [s for s in snapshots if "group" in s.present]
+    if not tagged:
+        raise InputError("no snapshot of the series carries GroupIDs: give the clump's ids "
+                         "(--ids FILE), or spf's initial conditions (snapshot_0000, whose "
+                         f"GroupIDs = {setup.CLUMP} mark the clump) among the SNAPSHOTs")
+    first = min(tagged, key=lambda s: s.time)
+    ids = first.particles.ids[first.particles.group == tag]
+    if ids.size == 0:
+        raise InputError(f"{first.label}: no particle has GroupIDs = {tag} (the clump's tag; "
+                         "--group TAG names another)")
+    return np.unique(ids), f"GroupIDs = {tag} in {first.label}"
+
+
+def clump_motion(particles, mask, box_mpc):
+    """(centre of mass, centre-of-mass velocity) of the masked particles; the centre by minimum
+    image about one member, as spf.physics.GroupMotion measures it."""
+    position, mass = particles.position[mask], particles.mass[mask]
+    d = position - position[0]
+    d -= box_mpc * np.round(d / box_mpc)
+    centre = (position[0] + np.average(d, axis=0, weights=mass)) % box_mpc
+    return centre, np.average(particles.velocity[mask], axis=0, weights=mass)
+
+
+def table_rows_for(scene, p, s):
+    """The paper's Table rows for this model, as drag_decelerating.metrics compares them today:
+    R_eff and R_eff / h for the a0 = 1e-10 cm fit, within the combined error."""
+    rows = []
+    for row in scene.table_rows(p):
+        where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
+        for name, key, ours, our_error in (
+                ("R_eff [Mpc]", "r_eff_mpc", s["r_eff_mpc"], s["r_eff_error_mpc"]),
+                ("R_eff / h_clump", "r_eff_over_h_clump", s["r_eff_mpc"] / s["h_clump_mpc"],
+                 s["r_eff_error_mpc"] / s["h_clump_mpc"]),
+                ("R_eff / h_hot", "r_eff_over_h_hot", s["r_eff_mpc"] / s["h_hot_mpc"],
+                 s["r_eff_error_mpc"] / s["h_hot_mpc"]),
+                ("R_eff / h_ij", "r_eff_over_h_ij", s["r_eff_mpc"] / s["h_ij_mpc"],
+                 s["r_eff_error_mpc"] / s["h_ij_mpc"])):
+            value, error = getattr(row, key)
+            rows.append(checks_module.absolute(f"{name} vs Table {row.table}", ours, value,
+                                               float(np.hypot(error, our_error)), "",
+                                               f"{where}; combined error"))
+    return rows
+
+
+def _params(scene, overrides, time):
+    """The scene's Params as the run had them; --time T is the run length travel_mpc = T V."""
+    p = score_params(scene, overrides, None, None)
+    if time is not None:
+        p = score_params(scene, {**overrides, "travel_mpc": time * p.velocity_kms}, None, None)
+    return p
+
+
+def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None, code=None,
+                      code_version=None, units=None, overrides=None):
+    """(scene, p, motion, checks, summary) of a drag_decelerating snapshot series."""
+    from ..drag import analysis, setup
+
+    scene = get_scene(SCENE)
+    if resolution is not None:
+        raise SceneError(f"scene {SCENE} has no resolution: --set n_hot, n_clump and the "
+                         "density factors say how many particles the run had")
+    overrides = dict(overrides or {})
+    p = _params(scene, overrides, time)
+    units = parse_units(units) if isinstance(units, str) or units is None else units
+    series = sorted(load_all(paths, units, setup.UNITS), key=lambda s: s.time)
+    final = series[-1]
+    problems = geometry_problems(scene, p, final)
+    problems += [line for s in series[:-1] for line in geometry_problems(scene, p, s, "initial")]
+    if problems:
+        raise InputError(problems)
+    ids, id_source = clump_ids(series, ids, group)
+    n_clump = p.n_clump * p.number_density_factor
+    if ids.size != n_clump:
+        problems.append(f"{id_source}: {ids.size} clump particles, but the scene's clump has "
+                        f"{n_clump} (n_clump x number_density_factor)")
+    masks = []
+    for s in series:
+        mask = np.isin(s.particles.ids, ids)
+        masks.append(mask)
+        if mask.sum() != ids.size:
+            problems.append(f"{s.label}: holds {int(mask.sum())} of the {ids.size} clump ids")
+    if problems:
+        raise InputError(problems)
+    motion = [clump_motion(s.particles, m, p.box_mpc) for s, m in zip(series, masks)]
+    times = np.array([s.time for s in series])
+    velocity = np.array([v for _, v in motion])
+    launch = [k for k, t in enumerate(times) if t == 0.0]
+    if launch:
+        v0 = velocity[launch[0]]
+        expected = np.array([p.velocity_kms, 0.0, 0.0])
+        if np.linalg.norm(v0 - expected) > LAUNCH_RELATIVE_TOLERANCE * p.velocity_kms:
+            problems.append(f"{series[launch[0]].label}: the clump moves at "
+                            f"({', '.join(f'{x:.4g}' for x in v0)}) km/s at t = 0, but the "
+                            f"scene launches it at ({p.velocity_kms:g}, 0, 0): --set "
+                            "velocity_kms as the run had it")
+    keep = times >= p.transient_fraction * times[-1]
+    if keep.sum() < MIN_FIT_POINTS:
+        problems.append(f"{int(keep.sum())} snapshots after the transient (t >= "
+                        f"{p.transient_fraction:g} t_end = {p.transient_fraction * times[-1]:.4g})"
+                        f": the fit of R_eff needs at least {MIN_FIT_POINTS}; write more "
+                        "snapshots of the run")
+    if problems:
+        raise InputError(problems)
+
+    particles = final.particles.copy()
+    particles.group = np.where(masks[-1], setup.CLUMP, setup.MEDIUM).astype(np.int32)
+    if not final.by_spf:
+        particles.smoothing_length = scene_smoothing_length(particles, p.n_sph)
+        final.notes.append(f"{final.label}: smoothing lengths are the scene's, (1/2)(3 N_SPH "
+                           f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}")
+    mpc = drag_law.MEGAPARSEC
+    fits = {name: analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0)
+            for name, a0, _ in READINGS}
+    h_clump, h_hot, h_ij = analysis.smoothing_lengths(particles, motion[-1][0], p)
+    primary = fits[READINGS[0][0]]
+    s = {"r_eff_mpc": primary.radius / mpc, "r_eff_error_mpc": primary.radius_error / mpc,
+         "h_clump_mpc": h_clump, "h_hot_mpc": h_hot, "h_ij_mpc": h_ij}
+    rows = [checks_module.upper_bound("clump slows down (V_end / V_0)",
+                                      velocity[-1, 0] / p.velocity_kms, 1.0, "",
+                                      "physics: drag decelerates")]
+    rows += [checks_module.info(name, fits[name].radius / mpc, "Mpc", how,
+                                fits[name].radius_error / mpc) for name, _, how in READINGS]
+    rows += [checks_module.info("h_clump", h_clump, "Mpc", "measured: median over the clump"),
+             checks_module.info("h_hot", h_hot, "Mpc", "measured: median, > 0.5 Mpc from clump"),
+             checks_module.info("h_ij", h_ij, "Mpc", f"{p.symmetrisation} mean of the two"),
+             checks_module.info("Mach", float(setup.mach(p)), "", "V / V_s, eq. 3"),
+             checks_module.info("V", p.velocity_kms, "km/s", "initial"),
+             checks_module.info("T_hot", p.temperature_k, "K", "imposed")]
+    rows += table_rows_for(scene, p, s)
+    if code is not None or code_version is not None:
+        final.code = {**final.code, "name": code or final.code["name"],
+                      "version": code_version if code_version is not None
+                      else final.code["version"], "source": "the command line"}
+    case = code_label(final.code)
+    rows = [dataclasses.replace(r, case=case) for r in rows]
+    summary = {"scene": SCENE, "case": case, "checks": [c.row() for c in rows],
+               "code": final.code, "time": final.time, "n_particles": final.particles.n,
+               "snapshots": [s.files for s in series], "clump_ids": id_source,
+               "units": final.units,
+               "notes": [n for s in series for n in s.notes]
+                        + ["the remora count and the correlation shell need the run's own "
+                           "per-step records: not scored from snapshots"],
+               "parameters": {**params_dict(p), "resolution": None},
+               "fit": {name: {"radius_mpc": f.radius / mpc, "radius_error_mpc":
+                              f.radius_error / mpc,
+                              "initial_velocity_kms": f.initial_velocity / setup.UNITS.velocity_cm_s,
+                              "residual_rms_kms": f.residual_rms / setup.UNITS.velocity_cm_s}
+                       for name, f in fits.items()},
+               "fit_start_time": float(times[keep][0]),
+               "judged_checks": sum(c.judged for c in rows),
+               "passed": checks_module.all_passed(rows)}
+    return scene, p, (times, velocity, fits), rows, summary
+
+
+def figure(path, p, motion, summary, stamp):
+    """V(t) of the clump from the snapshots and the two fitted drag-law curves (eq. 1)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..drag import setup
+
+    times, velocity, fits = motion
+    mass = p.clump_mass_msun * drag_law.SOLAR_MASS
+    rho = p.hot_density_gcc * p.mass_density_factor
+    kms, gyr = setup.UNITS.velocity_cm_s, setup.UNITS.time_s
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(times, velocity[:, 0], "o", ms=4, label="clump V_x (snapshots)")
+    start = summary["fit_start_time"]
+    grid = np.linspace(start, times[-1], 200)
+    for (name, a0, how), colour in zip(READINGS, ("C1", "C2")):
+        fit = fits[name]
+        model = drag_law.decelerating_velocity(grid * gyr, fit.radius, fit.initial_velocity,
+                                               mass, rho, p.temperature_k,
+                                               particle_diameter=a0) / kms
+        ax.plot(grid, model, color=colour,
+                label=f"{how}: R_eff = {fit.radius / drag_law.MEGAPARSEC:.3g} Mpc")
+    ax.axvline(start, color="0.6", ls=":", lw=0.8)
+    ax.set(xlabel="t [code time, Mpc/(km/s)]", ylabel="V_x [km/s]",
+           title=f"{summary['case']}: decelerating clump, Mach {setup.mach(p):.2g}")
+    ax.legend(fontsize=7)
+    fig.text(0.01, 0.005, stamp, fontsize=7, color="0.35", ha="left", va="bottom")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def score_drag(paths, out=None, *, overwrite=False, **options):
+    """Score a series and write metrics.json, results.csv and the V(t) figure to ``out``
+    (default runs/score_drag_decelerating); returns (checks, summary)."""
+    from spf.snapshot import git_revision
+
+    from .score import results_table
+
+    out = Path(out) if out is not None else Path("runs") / f"score_{SCENE}"
+    if problem := output_path_problem(out):
+        raise SceneError(problem)
+    scene, p, motion, rows, summary = score_drag_series(paths, **options)
+    code = summary["code"]
+    stamp = (f"{code_label(code)}" + (f" ({code['revision']})" if code["revision"] else "")
+             + f" | N = {summary['n_particles']} | t = {summary['time']:.4g} | scored by spf "
+             f"{git_revision()}")
+    existing = "clear" if overwrite else "refuse"
+    with RunFolder(out, {"scene": SCENE, "case": summary["case"]}, existing) as folder:
+        for note in summary["notes"]:
+            folder.log(note)
+        with tempfile.TemporaryDirectory(dir=folder.path, prefix=".figure-") as staging:
+            figure(Path(staging) / "drag_score.png", p, motion, summary, stamp)
+            summary["figure"] = "drag_score.png"
+            move_into(staging, folder.path)
+        write_atomic(folder.path / "results.csv", results_table(scene, rows))
+        write_json(folder.path / "metrics.json", summary)
+    return rows, summary
