@@ -293,3 +293,37 @@ def test_a_file_that_is_no_snapshot_is_an_input_error(tmp_path, capsys):
     junk.write_bytes(b"not a snapshot at all")
     code, _, err = _score([junk, "--scene", "sod", "--out", tmp_path / "s"], capsys)
     assert code == 2 and "junk.hdf5" in err and "not an HDF5 file" in err
+
+
+def test_the_command_line_offers_exactly_the_scorable_scenes():
+    from comparisons.harness.score import SCORABLE
+
+    assert cli.SCORABLE_SCENES == SCORABLE
+
+
+def test_an_exact_sound_wave_scores_as_exact(tmp_path, capsys):
+    """The wave after one period is the initial wave (reference.soundwave): the scene's own
+    initial state, written as another code's snapshot at t = 1 with the exact density, must
+    pass every check of an inviscid run with L1 and phase at the discretisation's level."""
+    from comparisons.harness.runner import resolve_params
+    from comparisons.scenes import soundwave
+    from reference.soundwave import soundwave as exact
+    from spf.snapshot import write_snapshot
+
+    p = resolve_params(soundwave, {"alpha": 0.0, "beta": 0.0})
+    particles, box, _ = soundwave.initial_conditions(p)
+    x = particles.position[:, 0]
+    rho, _, pressure = exact(x, 0.0, soundwave.DENSITY, soundwave.SOUND_SPEED, p.amplitude,
+                             soundwave.WAVELENGTH, soundwave.GAMMA)
+    particles.density, particles.pressure = rho, pressure
+    path = tmp_path / "wave.hdf5"
+    write_snapshot(path, particles, box, 1.0)
+    with h5py.File(path, "r+") as f:
+        del f["Code"]
+    code, out, err = _score([path, "--scene", "soundwave", "--set", "alpha=0", "--set",
+                             "beta=0", "--out", tmp_path / "s"], capsys)
+    assert code == 0, out + err
+    rows = _rows(json.loads((tmp_path / "s" / "metrics.json").read_text()))
+    assert rows["L1 v_x / (c_s A)"]["measured"] < 1e-6
+    assert abs(rows["fitted v_x phase error"]["measured"]) < 1e-6
+    assert "unknown code" in out

@@ -129,8 +129,9 @@ def _score(args):
     if args.scene == "drag_decelerating":
         from .score_drag import score_drag
 
-        options.pop("initial")
-        checks, summary = score_drag(args.snapshots, args.out, overwrite=args.overwrite,
+        options.pop("initial")  # a series: its t = 0 member is the initial state
+        series = args.snapshots + ([args.initial] if args.initial else [])
+        checks, summary = score_drag(series, args.out, overwrite=args.overwrite,
                                      ids=args.ids, group=args.group, **options)
     else:
         checks, summary = score(args.scene, args.snapshots, args.out, overwrite=args.overwrite,
