@@ -25,7 +25,7 @@ FIT_RELATIVE_TOLERANCE = 1e-3
 def _series(folder, groups_in_first_only=True, velocity_kms=None):
     """A run of the scene's default model as another code would write it: hot particles at
     rest, the clump (GroupIDs only in the t = 0 file, as SWIFT keeps none) moving at the V(t)
-    of eq. 1 for R_eff = R_TRUE_MPC with a0 = 1e-10 cm."""
+    of eq. 1 for R_eff = R_TRUE_MPC with the printed a0 = 1e-9 cm."""
     p = resolve_params(drag_decelerating, {})
     rng = np.random.default_rng(3)
     n_hot, n_clump, length = setup.hot_particle_count(p), p.n_clump, p.box_mpc
@@ -36,7 +36,7 @@ def _series(folder, groups_in_first_only=True, velocity_kms=None):
         fine * units.time_s, R_TRUE_MPC * drag_law.MEGAPARSEC,
         (velocity_kms or p.velocity_kms) * units.velocity_cm_s,
         p.clump_mass_msun * drag_law.SOLAR_MASS, p.hot_density_gcc, p.temperature_k,
-        particle_diameter=drag_law.A0_SELF_CONSISTENT) / units.velocity_cm_s
+        particle_diameter=drag_law.A0_PRINTED) / units.velocity_cm_s
     travelled = np.concatenate([[0.0], np.cumsum(0.5 * (v_fine[1:] + v_fine[:-1])
                                                  * np.diff(fine))])
     hot = rng.uniform(0.0, length, (n_hot, 3))
@@ -86,7 +86,11 @@ def test_a_clump_slowing_by_eq1_gives_its_r_eff_back(tmp_path, capsys):
     assert rows["R_eff"]["measured"] == pytest.approx(R_TRUE_MPC, rel=FIT_RELATIVE_TOLERANCE)
     assert rows["clump slows down (V_end / V_0)"]["passed"] is True
     tables = [r for r in summary["checks"] if " vs Table " in r["check"]]
-    assert len(tables) == 8  # the x1 Mach 1 model is in Tables 1 and 2, four columns each
+    judged = [r for r in tables if r["kind"] != "info"]
+    assert len(judged) == 8  # the x1 Mach 1 model is in Tables 1 and 2, four columns each
+    assert len(tables) == 16  # and the alternative reading's as info rows
+    assert rows["run length: clump travel after the transient / h_ij"]["kind"] == "lower_bound"
+    assert "clump: half-mass radius at the end" in rows
     assert summary["code"]["name"] == "TestCode"
     assert "GroupIDs = 1" in summary["clump_ids"]
     assert (tmp_path / "s" / "drag_score.png").stat().st_size > 0

@@ -13,23 +13,24 @@ snapshot is at the scene's t_end = travel_mpc / velocity_kms (``--time`` sets tr
 snapshot at t = 0 has the clump moving at (velocity_kms, 0, 0), and at least MIN_FIT_POINTS
 snapshots lie after the transient the fit skips.
 
-Measured: V(t), the x-velocity of the clump's centre of mass in each snapshot; R_eff fitted to
-it through eq. 1 (comparisons.drag.analysis.deceleration_fit, reference.drag) for both readings
-of a0; h_clump, h_hot, h_ij from the final snapshot (analysis.smoothing_lengths) with spf's h at
-each particle's density where the file is not spf's (harness/score.py); and the paper's Table 1
-and 2 rows for this model (drag_decelerating.table_rows), compared within the combined error.
-The rows and their names are those of drag_decelerating.metrics that a snapshot series can
-give; the remora count and the correlation shell need the run's own per-step records and are
-not scored here.
-
-Built on today's comparisons/drag/analysis.py (deceleration_fit) and drag_decelerating.metrics:
-the drag suite's refactor (printed a0 as the primary reading, table_comparison) was on its own
-branch when this was written; READINGS and ``table_rows_for`` are the two places to follow it.
+Measured: V(t), the x-velocity of the clump's centre of mass in each snapshot (found as
+spf.physics.GroupMotion finds it); R_eff fitted to it through eq. 1
+(comparisons.drag.analysis.deceleration_fit, reference.drag) for the printed a0 = 1e-9 cm and,
+as info rows, the alternative a0 = 1e-10 cm; h_clump, h_hot, h_ij from the final snapshot
+(analysis.smoothing_lengths), with spf's h at each particle's density where the file is not
+spf's (harness/score.py); the clump's compactness at the start and the end
+(drag.run_checks.clump_state_rows); the clump's travel after the transient against the
+too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
+and table_comparison), judged within the combined error under the printed a0. The rows and their
+names are those of drag_decelerating.metrics that a snapshot series can give. Not scored: the
+remoras and the stacked correlation shell, and the rule on steps after the transient, which
+need the run's own per-step records (drag.run_checks.remora_measurement's neighbourhood record).
 """
 
 import dataclasses
 import tempfile
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -51,9 +52,16 @@ MIN_FIT_POINTS = 5
 # The scene launches the clump at exactly (V, 0, 0) (drag.setup.initial_conditions); a file
 # stores it to float32 precision at worst, so 1 % tells a wrong --set velocity_kms from rounding.
 LAUNCH_RELATIVE_TOLERANCE = 0.01
-# (row name, a0, how): the two readings of a0 as drag_decelerating.metrics names them today.
-READINGS = (("R_eff", drag_law.A0_SELF_CONSISTENT, "fit of V(t), a0 = 1e-10 cm"),
-            ("R_eff (printed a0)", drag_law.A0_PRINTED, "fit of V(t), a0 = 1e-9 cm"))
+
+
+def _readings():
+    """(row name, a0, how) of the two readings of a0, named as drag_decelerating.metrics names
+    them: the printed a0 judged, the alternative as info rows."""
+    from ..drag import run_checks
+
+    return (("R_eff", drag_law.A0_PRINTED, "fit of V(t), printed a0 = 1e-9 cm"),
+            (run_checks.ALTERNATIVE + "R_eff", drag_law.A0_ALTERNATIVE,
+             "fit of V(t), a0 = 1e-10 cm"))
 
 
 def read_ids(path):
@@ -94,33 +102,49 @@ def clump_ids(snapshots, ids_file=None, group=None):
 
 
 def clump_motion(particles, mask, box_mpc):
-    """(centre of mass, centre-of-mass velocity) of the masked particles; the centre by minimum
-    image about one member, as spf.physics.GroupMotion measures it."""
+    """(centre of mass, centre-of-mass velocity, half-mass radius) of the masked particles, as
+    spf.physics.GroupMotion measures them: minimum image about the heaviest member, then about
+    the centre found."""
     position, mass = particles.position[mask], particles.mass[mask]
-    d = position - position[0]
-    d -= box_mpc * np.round(d / box_mpc)
-    centre = (position[0] + np.average(d, axis=0, weights=mass)) % box_mpc
-    return centre, np.average(particles.velocity[mask], axis=0, weights=mass)
+
+    def offsets(centre):
+        d = position - centre
+        return d - box_mpc * np.round(d / box_mpc)
+
+    centre = position[np.argmax(mass)]
+    for _ in range(2):
+        centre = centre + np.average(offsets(centre), axis=0, weights=mass)
+    d = offsets(centre)
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    order = np.argsort(r)
+    cumulative = np.cumsum(mass[order])
+    half = float(r[order][np.searchsorted(cumulative, 0.5 * cumulative[-1])])
+    velocity = np.average(particles.velocity[mask], axis=0, weights=mass)
+    return centre % box_mpc, velocity, half
 
 
-def table_rows_for(scene, p, s):
-    """The paper's Table rows for this model, as drag_decelerating.metrics compares them today:
-    R_eff and R_eff / h for the a0 = 1e-10 cm fit, within the combined error."""
+def table_rows_for(scene, p, fits, h):
+    """The paper's Table rows for this model, as drag_decelerating.metrics compares them: each
+    column of scene.table_comparison judged within the combined error under the printed a0, and
+    the alternative reading's as info rows."""
+    from ..drag import run_checks
+
+    mpc = drag_law.MEGAPARSEC
+    (_, printed), (_, alternative) = fits
     rows = []
     for row in scene.table_rows(p):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
-        for name, key, ours, our_error in (
-                ("R_eff [Mpc]", "r_eff_mpc", s["r_eff_mpc"], s["r_eff_error_mpc"]),
-                ("R_eff / h_clump", "r_eff_over_h_clump", s["r_eff_mpc"] / s["h_clump_mpc"],
-                 s["r_eff_error_mpc"] / s["h_clump_mpc"]),
-                ("R_eff / h_hot", "r_eff_over_h_hot", s["r_eff_mpc"] / s["h_hot_mpc"],
-                 s["r_eff_error_mpc"] / s["h_hot_mpc"]),
-                ("R_eff / h_ij", "r_eff_over_h_ij", s["r_eff_mpc"] / s["h_ij_mpc"],
-                 s["r_eff_error_mpc"] / s["h_ij_mpc"])):
-            value, error = getattr(row, key)
+        for name, (value, error), ours, our_error, note in scene.table_comparison(
+                row, printed.radius / mpc, printed.radius_error / mpc, h):
             rows.append(checks_module.absolute(f"{name} vs Table {row.table}", ours, value,
                                                float(np.hypot(error, our_error)), "",
-                                               f"{where}; combined error"))
+                                               f"{where}; printed a0; combined error"
+                                               + (f"; {note}" if note else "")))
+        for name, (value, error), ours, our_error, note in scene.table_comparison(
+                row, alternative.radius / mpc, alternative.radius_error / mpc, h):
+            rows.append(run_checks.alternative(f"{name} vs Table {row.table}", ours, value,
+                                               float(np.hypot(error, our_error)), "",
+                                               where + (f"; {note}" if note else "")))
     return rows
 
 
@@ -135,7 +159,7 @@ def _params(scene, overrides, time):
 def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None, code=None,
                       code_version=None, units=None, overrides=None):
     """(scene, p, motion, checks, summary) of a drag_decelerating snapshot series."""
-    from ..drag import analysis, setup
+    from ..drag import analysis, run_checks, setup
 
     scene = get_scene(SCENE)
     if resolution is not None:
@@ -165,7 +189,8 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
         raise InputError(problems)
     motion = [clump_motion(s.particles, m, p.box_mpc) for s, m in zip(series, masks)]
     times = np.array([s.time for s in series])
-    velocity = np.array([v for _, v in motion])
+    centres = np.array([c for c, _, _ in motion])
+    velocity = np.array([v for _, v, _ in motion])
     launch = [k for k, t in enumerate(times) if t == 0.0]
     if launch:
         v0 = velocity[launch[0]]
@@ -191,24 +216,37 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
         final.notes.append(f"{final.label}: smoothing lengths are the scene's, (1/2)(3 N_SPH "
                            f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}")
     mpc = drag_law.MEGAPARSEC
-    fits = {name: analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0)
-            for name, a0, _ in READINGS}
-    h_clump, h_hot, h_ij = analysis.smoothing_lengths(particles, motion[-1][0], p)
-    primary = fits[READINGS[0][0]]
-    s = {"r_eff_mpc": primary.radius / mpc, "r_eff_error_mpc": primary.radius_error / mpc,
-         "h_clump_mpc": h_clump, "h_hot_mpc": h_hot, "h_ij_mpc": h_ij}
+    readings = _readings()
+    fits = [(name, analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0))
+            for name, a0, _ in readings]
+    h_clump, h_hot, h_ij = analysis.smoothing_lengths(particles, centres[-1], p)
+    steps = analysis.minimum_image(np.diff(centres[keep], axis=0), p.box_mpc)
+    travel = float(np.linalg.norm(steps.sum(axis=0))) if len(steps) else 0.0
+    claims = len(scene.table_rows(p)) > 0
+    state = SimpleNamespace(particles=particles, records={"clump": {
+        "half_mass_radius": np.array([motion[0][2], motion[-1][2]])}})
+    length_rule = checks_module.lower_bound(
+        "run length: clump travel after the transient / h_ij",
+        travel / run_checks.arithmetic_h_ij(h_clump, h_hot), run_checks.MIN_TRAVEL_HIJ, "",
+        "the medium crosses the 2 x 2 h_ij interaction region once: comparisons.drag.run_checks")
     rows = [checks_module.upper_bound("clump slows down (V_end / V_0)",
                                       velocity[-1, 0] / p.velocity_kms, 1.0, "",
                                       "physics: drag decelerates")]
-    rows += [checks_module.info(name, fits[name].radius / mpc, "Mpc", how,
-                                fits[name].radius_error / mpc) for name, _, how in READINGS]
+    rows += [checks_module.info(name, fit.radius / mpc, "Mpc", how, fit.radius_error / mpc)
+             for (name, fit), (_, _, how) in zip(fits, readings)]
     rows += [checks_module.info("h_clump", h_clump, "Mpc", "measured: median over the clump"),
              checks_module.info("h_hot", h_hot, "Mpc", "measured: median, > 0.5 Mpc from clump"),
-             checks_module.info("h_ij", h_ij, "Mpc", f"{p.symmetrisation} mean of the two"),
+             checks_module.info("h_ij", h_ij, "Mpc", f"{p.symmetrisation} mean of the two "
+                                "(kernel: the larger, comparisons.drag.analysis.pair_length)"),
              checks_module.info("Mach", float(setup.mach(p)), "", "V / V_s, eq. 3"),
              checks_module.info("V", p.velocity_kms, "km/s", "initial"),
-             checks_module.info("T_hot", p.temperature_k, "K", "imposed")]
-    rows += table_rows_for(scene, p, s)
+             checks_module.info("T_hot", p.temperature_k, "K", "imposed"),
+             checks_module.info("V_end / V_0", velocity[-1, 0] / p.velocity_kms, "",
+                                "how far the clump slowed"),
+             *run_checks.clump_state_rows(state, p),
+             length_rule if claims else checks_module.unjudged(
+                 length_rule, "this run claims no paper measurement")]
+    rows += table_rows_for(scene, p, fits, {"h_clump": h_clump, "h_hot": h_hot, "h_ij": h_ij})
     if code is not None or code_version is not None:
         final.code = {**final.code, "name": code or final.code["name"],
                       "version": code_version if code_version is not None
@@ -220,14 +258,15 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
                "snapshots": [s.files for s in series], "clump_ids": id_source,
                "units": final.units,
                "notes": [n for s in series for n in s.notes]
-                        + ["the remora count and the correlation shell need the run's own "
-                           "per-step records: not scored from snapshots"],
+                        + ["the remoras, the stacked correlation shell and the rule on steps "
+                           "after the transient need the run's own per-step records: not "
+                           "scored from snapshots"],
                "parameters": {**params_dict(p), "resolution": None},
                "fit": {name: {"radius_mpc": f.radius / mpc, "radius_error_mpc":
                               f.radius_error / mpc,
                               "initial_velocity_kms": f.initial_velocity / setup.UNITS.velocity_cm_s,
                               "residual_rms_kms": f.residual_rms / setup.UNITS.velocity_cm_s}
-                       for name, f in fits.items()},
+                       for name, f in fits},
                "fit_start_time": float(times[keep][0]),
                "judged_checks": sum(c.judged for c in rows),
                "passed": checks_module.all_passed(rows)}
@@ -251,8 +290,7 @@ def figure(path, p, motion, summary, stamp):
     ax.plot(times, velocity[:, 0], "o", ms=4, label="clump V_x (snapshots)")
     start = summary["fit_start_time"]
     grid = np.linspace(start, times[-1], 200)
-    for (name, a0, how), colour in zip(READINGS, ("C1", "C2")):
-        fit = fits[name]
+    for ((name, fit), (_, a0, how)), colour in zip(zip(fits, _readings()), ("C1", "C2")):
         model = drag_law.decelerating_velocity(grid * gyr, fit.radius, fit.initial_velocity,
                                                mass, rho, p.temperature_k,
                                                particle_diameter=a0) / kms
