@@ -20,7 +20,8 @@ list, or returns (particles, box, time, info). What is checked:
 - the particles: inside a periodic box, ids unique, at least one particle;
 - the Units group, where present (GADGET's UnitLength_in_cm, ... or SWIFT's "Unit length in cgs
   (U_L)", ...): positive finite units; ``info["units"]`` is the file's unit system and
-  ``info["units_stated"]`` whether the file states one (``in_units`` converts to another).
+  ``info["units_stated"]`` whether the file states one (spf.snapshot_units.in_units
+  converts to another).
 A required field that is missing is a problem unless ``defaults`` gives its value (the scene's
 stated default): ``info["notes"]`` then says which defaults were taken, for the run's log.
 Masses may instead come from the header's MassTable (the GADGET convention).

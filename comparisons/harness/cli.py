@@ -139,8 +139,10 @@ def _score(args):
     code = summary["code"]
     _out(f"{args.scene}: {code['name']} {code['version']}".rstrip()
          + (f" ({code['revision']})" if code.get("revision") else "")
-         + f", named by {code['source']}; resolution {summary['parameters']['resolution']}, "
-         f"t = {summary['time']:.6g}, {summary['n_particles']:,} particles")
+         + f", named by {code['source']}; "
+         + (f"resolution {resolution}, " if (resolution := summary["parameters"].get(
+             "resolution")) is not None else "")
+         + f"t = {summary['time']:.6g}, {summary['n_particles']:,} particles")
     _print_checks(checks)
     out = Path(args.out) if args.out else Path("runs") / f"score_{args.scene}"
     _out(f"{summary['judged_checks']} checks judged -> {out}")

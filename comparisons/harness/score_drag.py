@@ -261,7 +261,7 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
                         + ["the remoras, the stacked correlation shell and the rule on steps "
                            "after the transient need the run's own per-step records: not "
                            "scored from snapshots"],
-               "parameters": {**params_dict(p), "resolution": None},
+               "parameters": params_dict(p),
                "fit": {name: {"radius_mpc": f.radius / mpc, "radius_error_mpc":
                               f.radius_error / mpc,
                               "initial_velocity_kms": f.initial_velocity / setup.UNITS.velocity_cm_s,
