@@ -91,6 +91,8 @@ def test_a_clump_slowing_by_eq1_gives_its_r_eff_back(tmp_path, capsys):
     assert len(tables) == 16  # and the alternative reading's as info rows
     assert rows["run length: clump travel after the transient / h_ij"]["kind"] == "lower_bound"
     assert "clump: half-mass radius at the end" in rows
+    # not spf's file: h from the density with the scene's N_SPH, floored at h_min as spf's is
+    assert rows["h_clump"]["measured"] == pytest.approx(p.h_min_kpc * setup.KPC)
     assert summary["code"]["name"] == "TestCode"
     assert "GroupIDs = 1" in summary["clump_ids"]
     assert (tmp_path / "s" / "drag_score.png").stat().st_size > 0

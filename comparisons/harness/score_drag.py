@@ -18,9 +18,9 @@ spf.physics.GroupMotion finds it); R_eff fitted to it through eq. 1
 (comparisons.drag.analysis.deceleration_fit, reference.drag) for the printed a0 = 1e-9 cm and,
 as info rows, the alternative a0 = 1e-10 cm; h_clump, h_hot, h_ij from the final snapshot
 (analysis.smoothing_lengths), with spf's h at each particle's density where the file is not
-spf's (harness/score.py); the clump's compactness at the start and the end
-(drag.run_checks.clump_state_rows); the clump's travel after the transient against the
-too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
+spf's (harness/score.py), floored at h_min as spf's smoothing is in this scene; the clump's
+compactness at the start and the end (drag.run_checks.clump_state_rows); the clump's travel
+after the transient against the too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
 and table_comparison), judged within the combined error under the printed a0. The rows and their
 names are those of drag_decelerating.metrics that a snapshot series can give. Not scored: the
 remoras and the stacked correlation shell, and the rule on steps after the transient, which
@@ -211,10 +211,12 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
 
     particles = final.particles.copy()
     particles.group = np.where(masks[-1], setup.CLUMP, setup.MEDIUM).astype(np.int32)
-    if not final.by_spf:
-        particles.smoothing_length = scene_smoothing_length(particles, p.n_sph)
+    if not final.by_spf:  # spf's h in this scene: from the density, floored at h_min
+        particles.smoothing_length = np.maximum(scene_smoothing_length(particles, p.n_sph),
+                                                p.h_min_kpc * setup.KPC)
         final.notes.append(f"{final.label}: smoothing lengths are the scene's, (1/2)(3 N_SPH "
-                           f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}")
+                           f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}, and at least h_min = "
+                           f"{p.h_min_kpc:g} kpc as spf's hydra smoothing keeps them")
     mpc = drag_law.MEGAPARSEC
     readings = _readings()
     fits = [(name, analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0))
