@@ -87,8 +87,14 @@ def test_a_clump_slowing_by_eq1_gives_its_r_eff_back(tmp_path, capsys):
     assert rows["clump slows down (V_end / V_0)"]["passed"] is True
     tables = [r for r in summary["checks"] if " vs Table " in r["check"]]
     judged = [r for r in tables if r["kind"] != "info"]
-    assert len(judged) == 8  # the x1 Mach 1 model is in Tables 1 and 2, four columns each
-    assert len(tables) == 16  # and the alternative reading's as info rows
+    # the x1 Mach 1 model is in Tables 1 and 2, four columns each, judged as the tier judges a
+    # model; the run's own Table rows and the alternative reading's are info
+    assert [r["check"] for r in judged][:2] == ["R_eff [Mpc] vs Table 1, Mach 1, x1",
+                                                "R_eff / h_clump vs Table 1, Mach 1, x1"]
+    assert len(judged) == 8
+    model = rows["R_eff [Mpc] vs Table 1, Mach 1, x1"]
+    assert model["measured"] == pytest.approx(R_TRUE_MPC, rel=FIT_RELATIVE_TOLERANCE)
+    assert model["expected"] == 0.19  # Tittley et al. 2001 Table 1, Mach 1, x1
     assert rows["run length: clump travel after the transient / h_ij"]["kind"] == "lower_bound"
     assert "clump: half-mass radius at the end" in rows
     # not spf's file: h from the density with the scene's N_SPH, floored at h_min as spf's is

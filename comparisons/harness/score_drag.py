@@ -21,10 +21,14 @@ as info rows, the alternative a0 = 1e-10 cm; h_clump, h_hot, h_ij from the final
 spf's (harness/score.py), floored at h_min as spf's smoothing is in this scene; the clump's
 compactness at the start and the end (drag.run_checks.clump_state_rows); the clump's travel
 after the transient against the too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
-and table_comparison), judged within the combined error under the printed a0. The rows and their
-names are those of drag_decelerating.metrics that a snapshot series can give. Not scored: the
-remoras and the stacked correlation shell, and the rule on steps after the transient, which
-need the run's own per-step records (drag.run_checks.remora_measurement's neighbourhood record).
+and table_comparison) as the run's info rows, and judged, within the combined error under the
+printed a0, as spf verify's tier judges a model (drag.decelerating_rows.table_mean_rows) with
+this run its one realisation: our error is then the fit's alone, where spf's own x1 models pool
+the scatter of three realisations. The rows and their names are those of
+drag_decelerating.metrics that a snapshot series can give, and those of the tier's Table rows.
+Not scored: the remoras and the stacked correlation shell, and the rule on steps after the
+transient, which need the run's own per-step records (drag.run_checks.remora_measurement's
+neighbourhood record).
 """
 
 import dataclasses
@@ -124,9 +128,9 @@ def clump_motion(particles, mask, box_mpc):
 
 
 def table_rows_for(scene, p, fits, h):
-    """The paper's Table rows for this model, as drag_decelerating.metrics compares them: each
-    column of scene.table_comparison judged within the combined error under the printed a0, and
-    the alternative reading's as info rows."""
+    """The paper's Table rows for this run as drag_decelerating.metrics makes them: every column
+    of scene.table_comparison as an info row (a run's own Table rows are not verdicts), under the
+    printed a0 and the alternative reading."""
     from ..drag import run_checks
 
     mpc = drag_law.MEGAPARSEC
@@ -136,16 +140,30 @@ def table_rows_for(scene, p, fits, h):
         where = f"Tittley+2001 Table {row.table}, Mach {row.mach_label}, x{row.factor}"
         for name, (value, error), ours, our_error, note in scene.table_comparison(
                 row, printed.radius / mpc, printed.radius_error / mpc, h):
-            rows.append(checks_module.absolute(f"{name} vs Table {row.table}", ours, value,
-                                               float(np.hypot(error, our_error)), "",
-                                               f"{where}; printed a0; combined error"
-                                               + (f"; {note}" if note else "")))
+            rows.append(checks_module.info(f"{name} vs Table {row.table}", ours, "",
+                                           f"{where}; printed a0; judged in the model's rows"
+                                           + (f"; {note}" if note else ""),
+                                           error=our_error, expected=value))
         for name, (value, error), ours, our_error, note in scene.table_comparison(
                 row, alternative.radius / mpc, alternative.radius_error / mpc, h):
             rows.append(run_checks.alternative(f"{name} vs Table {row.table}", ours, value,
                                                float(np.hypot(error, our_error)), "",
                                                where + (f"; {note}" if note else "")))
     return rows
+
+
+def model_rows(scene, p, rows):
+    """The Tables judged as spf verify's tier judges a model (drag.decelerating_rows
+    .table_mean_rows): here the one run is the model's one realisation, so our error is the
+    fit's alone (no realisation scatter to pool), combined with the paper's."""
+    from ..drag import decelerating_rows, runs
+
+    if not scene.table_rows(p):
+        return []
+    summary = {"case": "scored", "parameters": params_dict(p),
+               "checks": [r.row() for r in rows]}
+    models = runs.models_of(runs.runs_from([summary], scene.Params))
+    return decelerating_rows.table_mean_rows(models)
 
 
 def _params(scene, overrides, time):
@@ -249,6 +267,7 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
              length_rule if claims else checks_module.unjudged(
                  length_rule, "this run claims no paper measurement")]
     rows += table_rows_for(scene, p, fits, {"h_clump": h_clump, "h_hot": h_hot, "h_ij": h_ij})
+    rows += model_rows(scene, p, rows)
     if code is not None or code_version is not None:
         final.code = {**final.code, "name": code or final.code["name"],
                       "version": code_version if code_version is not None
