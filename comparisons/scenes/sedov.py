@@ -34,6 +34,7 @@ from spf.units import DIMENSIONLESS
 from ..common import checks
 from ..common.cost import Cost, courant_steps, smoothing_length
 from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
+from ..common.peer_rule import peer_bound
 from ..common.engine_options import HydroOptions, hydro_spec
 from ..common.parameters import parameter
 from .glass import cached_glass, glass_problems, tile
@@ -260,17 +261,20 @@ def peer_rows(measured, resolution):
         if key not in values["minimal"]:
             continue
         minimal = values["minimal"][key]
-        other = values.get("sphenix", spread_source.get("sphenix"))
-        reference_minimal = values["minimal"] if "sphenix" in values else spread_source["minimal"]
-        spread = abs(other[key] / reference_minimal[key] - 1.0)
-        where = (f"peer rule: SWIFT minimal {minimal:.4g}, allowance 1 + {spread:.3f} (the spread "
+        if "sphenix" in values:
+            bound, spread = peer_bound(minimal, values["sphenix"][key], lower_is_better)
+        else:  # only minimal at this resolution: the spread measured at 32^3
+            spread = abs(spread_source["sphenix"][key] / spread_source["minimal"][key] - 1.0)
+            bound, spread = peer_bound(minimal, None, lower_is_better, spread)
+        sign = "+" if lower_is_better else "-"
+        where = (f"peer rule: SWIFT minimal {minimal:.4g}, allowance 1 {sign} {spread:.3f} (the spread "
                  f"of SWIFT's two schemes{'' if 'sphenix' in values else ' at 32^3'}); {source}")
         if lower_is_better:
             rows.append(checks.upper_bound(f"{name} vs SWIFT at {resolution}", measured[key],
-                                           minimal * (1.0 + spread), units, where))
+                                           bound, units, where))
         else:
             rows.append(checks.lower_bound(f"{name} vs SWIFT at {resolution}", measured[key],
-                                           minimal / (1.0 + spread), units, where,
+                                           bound, units, where,
                                            expected=PEAK_DENSITY_EXACT))
         rows.append(checks.info(f"{name}: spf / SWIFT minimal", measured[key] / minimal, "",
                                 f"ranking beside the verdict; {source}"))

@@ -36,6 +36,7 @@ from spf.units import DIMENSIONLESS
 from ..common import checks
 from ..common.cost import Cost, courant_steps, smoothing_length
 from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
+from ..common.peer_rule import peer_bound
 from ..common.engine_options import HydroOptions, hydro_spec
 from ..common.parameters import parameter
 from .glass import cached_glass, glass_problems, tile
@@ -284,9 +285,10 @@ def peer_ceiling(field, resolution):
     other = values.get("sphenix")
     if other is None:  # 128: no second scheme measured; the spread of 64 (same rule)
         spread = abs(peers.SOD_L1_64["sphenix"][field] / peers.SOD_L1_64["minimal"][field] - 1)
+        ceiling, spread = peer_bound(minimal, None, True, spread)
     else:
-        spread = abs(other[field] / minimal - 1.0)
-    return minimal * (1.0 + spread), minimal, spread, source
+        ceiling, spread = peer_bound(minimal, other[field], True)
+    return ceiling, minimal, spread, source
 
 
 def l1_rows(field, l1, resolution):
