@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit, prange
 from scipy.spatial import cKDTree
 
-from .kernels import kernel_w
+from .kernels import KERNEL_CUBIC_SPLINE, KERNEL_CUBIC_SPLINE_TC92, kernel_dwdr, kernel_w
 from .neighbours import periodic_delta
 from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr_held, pair_support2, pair_w
 
@@ -35,13 +35,14 @@ ESTIMATE_SYMMETRISED, ESTIMATE_GATHER = 0, 1
 
 
 @functools.lru_cache(maxsize=None)
-def _density_loop(symmetrisation, kernel, counting, estimate):
+def _density_loop(symmetrisation, kernel, counting, estimate, with_dh):
     """The density loop with its switches frozen at compile time (symmetrisation and kernel as
     integers cost ~70 % more per pair in the innermost loop, measured)."""
+    shape = KERNEL_CUBIC_SPLINE if kernel == KERNEL_CUBIC_SPLINE_TC92 else kernel
 
     @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
           error_model="numpy")
-    def loop(position, mass, h, offsets, index, lengths, density, neighbour_count):
+    def loop(position, mass, h, offsets, index, lengths, density, neighbour_count, density_dh):
         n = position.shape[0]
         for i in prange(n):
             hi = h[i]
@@ -50,6 +51,9 @@ def _density_loop(symmetrisation, kernel, counting, estimate):
             yi = position[i, 1]
             zi = position[i, 2]
             rho = mass[i] * kernel_w(0.0, hi, kernel)
+            # d rho_i / d h_i of the gather sum at h_i: dW/dh = -(3 W + r dW/dr)/h, the
+            # self term -3 W(0, h)/h (the TC92 hold is not part of W: the M4 shape's slope)
+            rho_dh = -3.0 * mass[i] * kernel_w(0.0, hi, kernel) / hi
             count = 1
             for k in range(offsets[i], offsets[i + 1]):
                 j = index[k]
@@ -67,14 +71,21 @@ def _density_loop(symmetrisation, kernel, counting, estimate):
                     rho += mass[j] * pair_w(r2 ** 0.5, hi, h[j], symmetrisation, kernel)
                 else:
                     rho += mass[j] * kernel_w(r2 ** 0.5, hi, kernel)
+                if with_dh:
+                    r = r2 ** 0.5
+                    rho_dh -= mass[j] * (3.0 * kernel_w(r, hi, kernel)
+                                         + r * kernel_dwdr(r, hi, shape)) / hi
             density[i] = rho
             neighbour_count[i] = count
+            if with_dh:
+                density_dh[i] = rho_dh
 
     return loop
 
 
 def density_sum(position, mass, h, offsets, index, lengths, symmetrisation, kernel,
-                density, neighbour_count, counting="support", estimate="symmetrised"):
+                density, neighbour_count, counting="support", estimate="symmetrised",
+                density_dh=None):
     """rho_i = m_i W(0, h_i) + sum_{j in L(i)} m_j W_ij (symmetrised; or W(r_ij, h_i) for
     estimate="gather"); neighbour_count[i] is N_neigh of the hydra update, i included: the
     particles within 2 h_i (counting="support") or with W_ij > 0 ("interacting").
@@ -82,10 +93,24 @@ def density_sum(position, mass, h, offsets, index, lengths, symmetrisation, kern
     The pair list may hold pairs beyond the kernels' reach (a Verlet skin): they add nothing.
     lengths: periodic box edges, or inf for open boundaries (see neighbours.kernel_lengths).
     Sums are accumulated in a vectorised order: the same to round-off (~1e-15) as a serial sum.
+    ``density_dh`` (N,), when given, receives d rho_i/d h_i of the gather sum at h_i, for the
+    grad-h factors (grad_h_factors).
     """
+    with_dh = density_dh is not None
     _density_loop(int(symmetrisation), int(kernel), NEIGHBOUR_COUNTS[counting],
-                  DENSITY_ESTIMATES[estimate])(position, mass, h, offsets, index, lengths,
-                                               density, neighbour_count)
+                  DENSITY_ESTIMATES[estimate], with_dh)(
+        position, mass, h, offsets, index, lengths, density, neighbour_count,
+        density_dh if with_dh else np.empty(0))
+
+
+GRAD_H_DENOMINATOR_FLOOR = 0.1  # 1 + (h/3 rho) d rho/dh -> 0 for a particle whose sum is its
+# own term alone (rho ~ h^-3): the factor is capped at 10 there rather than let it diverge
+
+
+def grad_h_factors(h, density, density_dh):
+    """f_i = [1 + (h_i / 3 rho_i) d rho_i/d h_i]^-1 (Springel & Hernquist 2002; Price 2012 eq.
+    103), the denominator floored at GRAD_H_DENOMINATOR_FLOOR."""
+    return 1.0 / np.maximum(1.0 + h * density_dh / (3.0 * density), GRAD_H_DENOMINATOR_FLOOR)
 
 
 @functools.lru_cache(maxsize=None)

@@ -11,7 +11,16 @@ rhobar_ij the arithmetic mean of the densities (Monaghan's; geometric or harmoni
 optionally times the mean Balsara (1995) factor (f_i + f_j)/2,
     f_i = |div v|_i / (|div v|_i + |curl v|_i + 1e-4 c_i/h_i).
 The signal speed for the time step is v_sig_ij = c_i + c_j - 3 min(0, v_ij . r_ij / r_ij)
-(Monaghan 1997). Pressure and viscous accelerations can be returned separately for diagnostics
+(Monaghan 1997).
+
+``equations = "grad_h"`` replaces the pressure terms by each particle's own kernel with its
+grad-h factor f_i = [1 + (h_i/3 rho_i) d rho_i/d h_i]^-1 (Springel & Hernquist 2002; Price 2012
+eqs 103-104), the form modern codes such as SWIFT's minimal SPH solve:
+    dv_i/dt = -sum_j m_j [f_i P_i/rho_i^2 grad W(h_i) + f_j P_j/rho_j^2 grad W(h_j)
+                          + Pi_ij grad W_ij],
+    du_i/dt = sum_j m_j [f_i P_i/rho_i^2 v_ij . grad W(h_i) + Pi_ij/2 v_ij . grad W_ij],
+the viscosity keeping the run's symmetrised kernel. hydra's equations (the default) have no
+grad-h terms. Pressure and viscous accelerations can be returned separately for diagnostics
 (Tittley et al. 2001 figs 8-9 split a remora's force this way).
 """
 
@@ -21,12 +30,14 @@ import numpy as np
 from numba import njit, prange
 
 from .neighbours import periodic_delta
+from .kernels import kernel_dwdr
 from .symmetrisation import PAIR_LOOP_FASTMATH, pair_dwdr_held, pair_length
 
 BALSARA_EPSILON = 1e-4  # Balsara 1995: keeps f finite where div v and curl v both vanish
 
 
 VISCOSITY_DENSITIES = {"arithmetic": 0, "geometric": 1, "harmonic": 2}  # Hydro.viscosity_density
+EQUATIONS = {"hydra": 0, "grad_h": 1}  # spf.physics.Hydro.equations
 RHOBAR_ARITHMETIC, RHOBAR_GEOMETRIC, RHOBAR_HARMONIC = 0, 1, 2
 
 
@@ -54,14 +65,15 @@ def monaghan_viscosity(vdotr, r2, h_ij, c_i, c_j, rho_i, rho_j, alpha, beta, eta
 
 
 @functools.lru_cache(maxsize=None)
-def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_by_group):
+def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_by_group,
+                grad_h=False):
     """The force loop with its switches frozen at compile time (see density._density_loop)."""
 
     @njit(cache=True, parallel=True, fastmath=PAIR_LOOP_FASTMATH,
           error_model="numpy")
     def loop(position, velocity, mass, h, density, pressure_term, sound_speed, balsara_factor,
              offsets, index, lengths, alpha, beta, eta2, group, hold_group, acceleration, dudt,
-             signal_speed, viscous_acceleration):
+             signal_speed, viscous_acceleration, grad_h_factor):
         n = position.shape[0]
         for i in prange(n):
             hi = h[i]
@@ -75,6 +87,7 @@ def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_
             rhoi = density[i]
             fi = balsara_factor[i] if balsara else 1.0
             pi_term = pressure_term[i]
+            omega_i = grad_h_factor[i] if grad_h else 1.0
             in_group = group[i] == hold_group if hold_by_group else True
             ax = 0.0
             ay = 0.0
@@ -109,9 +122,18 @@ def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_
                 # on the bit patterns: for v >= 0 they order as the values (and a NaN wins),
                 # and an integer maximum vectorises where a floating-point one does not
                 vsig = ci + cj - (3.0 * vdotr * inverse_r if vdotr < 0.0 else 0.0)
-                bits = np.float64(vsig if g != 0.0 else 0.0).view(np.int64)
+                if grad_h:
+                    gi = kernel_dwdr(r, hi, kernel) * inverse_r * omega_i
+                    gj = kernel_dwdr(r, hj, kernel) * inverse_r * grad_h_factor[j]
+                    reached = (g != 0.0) | (gi != 0.0) | (gj != 0.0)
+                    pressure_i = pi_term * gi
+                    scale = mass[j] * (pressure_i + pressure_term[j] * gj + visc * g)
+                else:
+                    reached = g != 0.0
+                    pressure_i = 0.0
+                    scale = mass[j] * (pi_term + pressure_term[j] + visc) * g
+                bits = np.float64(vsig if reached else 0.0).view(np.int64)
                 vsig_bits = bits if bits > vsig_bits else vsig_bits
-                scale = mass[j] * (pi_term + pressure_term[j] + visc) * g
                 ax -= scale * dx
                 ay -= scale * dy
                 az -= scale * dz
@@ -120,7 +142,10 @@ def _force_loop(symmetrisation, kernel, split, balsara, viscosity_density, hold_
                     vax -= vscale * dx
                     vay -= vscale * dy
                     vaz -= vscale * dz
-                du += mass[j] * (pi_term + 0.5 * visc) * g * vdotr
+                if grad_h:
+                    du += mass[j] * (pressure_i + 0.5 * visc * g) * vdotr
+                else:
+                    du += mass[j] * (pi_term + 0.5 * visc) * g * vdotr
             acceleration[i, 0] = ax
             acceleration[i, 1] = ay
             acceleration[i, 2] = az
@@ -138,7 +163,7 @@ def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, ba
                  offsets, index, lengths, symmetrisation, kernel,
                  alpha, beta, eta2, acceleration, dudt, signal_speed,
                  viscous_acceleration, split, viscosity_density="arithmetic", group=None,
-                 tc92_group=-1):
+                 tc92_group=-1, grad_h_factor=None):
     """Fill acceleration (N,3), dudt (N,), signal_speed (N,) (max over neighbours).
 
     If ``split`` is True, viscous_acceleration (N,3) receives the viscous part alone.
@@ -146,7 +171,8 @@ def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, ba
     ``viscosity_density``: the rhobar of Pi_ij (VISCOSITY_DENSITIES). ``tc92_group`` >= 0 with
     kernel cubic_spline_tc92: the Thomas & Couchman gradient only for pairs with both
     particles in that group (``group``: the particles' tags), the plain M4 gradient elsewhere;
-    -1: everywhere.
+    -1: everywhere. ``grad_h_factor`` (N,): the f_i of the grad-h equations (module docstring;
+    density.grad_h_factors), or None for hydra's equations.
     Sums are accumulated in a vectorised order: the same to round-off (~1e-15) as a serial
     sum, and each pair's force is still exactly antisymmetric.
     """
@@ -155,11 +181,13 @@ def hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, ba
     factor = balsara if use_balsara else np.empty(0)
     by_group = tc92_group >= 0
     tags = group if by_group else np.empty(0, dtype=np.int32)
+    grad_h = grad_h_factor is not None
     _force_loop(int(symmetrisation), int(kernel), bool(split), use_balsara,
-                VISCOSITY_DENSITIES[viscosity_density], by_group)(
+                VISCOSITY_DENSITIES[viscosity_density], by_group, grad_h)(
         position, velocity, mass, h, density, pressure_term, sound_speed, factor, offsets,
         index, lengths, float(alpha), float(beta), float(eta2), tags, int(tc92_group),
-        acceleration, dudt, signal_speed, viscous_acceleration)
+        acceleration, dudt, signal_speed, viscous_acceleration,
+        grad_h_factor if grad_h else np.empty(0))
 
 
 def balsara_factor(divergence, curl, sound_speed, h):

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS
-from .hydro import VISCOSITY_DENSITIES
+from .hydro import EQUATIONS, VISCOSITY_DENSITIES
 from .kernels import kernel_id
 from .symmetrisation import symmetrisation_id
 
@@ -42,6 +42,9 @@ class Hydro:
     tc92_group: with kernel ``cubic_spline_tc92``, -1 applies the Thomas & Couchman gradient to
         every pair; a group tag g >= 0 (Particles.group) only to pairs with both particles in
         group g, every other pair taking the plain M4 gradient.
+    equations: ``hydra`` (the pair kernel W_ij in the pressure terms, Thacker et al. 2000: no
+        grad-h terms) or ``grad_h`` (each particle's own kernel with its grad-h factor, the
+        form of modern codes such as SWIFT's minimal SPH; spf.hydro).
     """
 
     symmetrisation: str = "arithmetic"
@@ -63,13 +66,15 @@ class Hydro:
     density_estimate: str = "symmetrised"
     viscosity_density: str = "arithmetic"
     tc92_group: int = -1
+    equations: str = "hydra"
 
     def __post_init__(self):
         symmetrisation_id(self.symmetrisation)
         kernel_id(self.kernel)
         for name, valid in (("neighbour_count", NEIGHBOUR_COUNTS),
                             ("density_estimate", DENSITY_ESTIMATES),
-                            ("viscosity_density", VISCOSITY_DENSITIES)):
+                            ("viscosity_density", VISCOSITY_DENSITIES),
+                            ("equations", EQUATIONS)):
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown Hydro.{name} {getattr(self, name)!r}; valid: "
                                  f"{', '.join(valid)}")
@@ -81,6 +86,10 @@ class Hydro:
             raise ValueError(f"Hydro.tc92_group = {self.tc92_group} selects where the Thomas & "
                              f"Couchman gradient applies; it needs kernel 'cubic_spline_tc92', "
                              f"got {self.kernel!r}")
+        if self.equations == "grad_h" and self.tc92_group >= 0:
+            raise ValueError("Hydro.equations = 'grad_h' uses each particle's own kernel, which "
+                             "has no pair to restrict the Thomas & Couchman gradient to: use "
+                             "tc92_group = -1")
         if self.smoothing not in ("hydra", "exact"):
             raise ValueError(f"unknown smoothing {self.smoothing!r}; valid: hydra, exact")
         if not (int(self.n_sph) == self.n_sph and self.n_sph >= 2):

@@ -9,7 +9,7 @@ Three roles, called by the step loop only when a scene asked for them:
 import numpy as np
 
 from . import physics
-from .density import (density_sum, exact_smoothing_lengths, hydra_update,
+from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .kernels import kernel_id
@@ -92,9 +92,12 @@ class HydroTerm:
         offsets, index = self._pair_list(state)
         lengths = kernel_lengths(state.box)
         n_neigh = np.empty(p.n)  # N_neigh includes i itself
+        density_dh = np.empty(p.n) if spec.equations == "grad_h" else None
         density_sum(p.position, p.mass, h, offsets, index, lengths,
                     self.symmetrisation, self.kernel, p.density, n_neigh,
-                    spec.neighbour_count, spec.density_estimate)
+                    spec.neighbour_count, spec.density_estimate, density_dh)
+        factors = (grad_h_factors(h, p.density, density_dh) if density_dh is not None
+                   else None)
         state.per_particle["n_neigh"] = n_neigh
         gamma = spec.gamma
         p.pressure = (gamma - 1.0) * p.density * internal_energy
@@ -116,7 +119,7 @@ class HydroTerm:
                      balsara, offsets, index, lengths, self.symmetrisation,
                      self.kernel, spec.alpha, spec.beta, spec.eta2, acceleration, dudt,
                      signal_speed, viscous, spec.split_viscosity, spec.viscosity_density,
-                     p.group, spec.tc92_group)
+                     p.group, spec.tc92_group, factors)
         state.acceleration += acceleration
         if spec.adiabatic:
             state.dudt += dudt

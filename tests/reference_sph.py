@@ -199,3 +199,52 @@ def divergence_curl_reference(position, velocity, mass, density, h, symmetrisati
     scale = (np.abs(div_terms).sum(axis=1) / density,
              np.abs(curl_terms).sum(axis=(1, 2)) / density)
     return divergence, curl, scale
+
+
+def density_dh_reference(position, mass, h, kernel="cubic_spline", lengths=None, step=1e-6):
+    """d rho_i/d h_i of the gather sum rho_i(h_i) = sum_j m_j W(r_ij, h_i), i included, by a
+    centred finite difference in h_i: independent of any analytic dW/dh."""
+    _, r = separations(position, lengths)
+    shape = "cubic_spline" if kernel == "cubic_spline_tc92" else kernel
+
+    def gather(scale):
+        hh = (h * scale)[:, None] * np.ones_like(r)
+        return np.sum(w(r, hh, shape) * mass[None, :], axis=1)
+
+    return (gather(1.0 + step) - gather(1.0 - step)) / (2.0 * step * h)
+
+
+def grad_h_hydro_reference(position, velocity, mass, h, density, pressure, sound_speed, factor,
+                           symmetrisation, kernel="cubic_spline", alpha=1.0, beta=2.0,
+                           eta2=0.01, lengths=None):
+    """(acceleration, du/dt, signal speed, scale) of the grad-h equations (Price 2012 eqs
+    103-104), by direct summation over all pairs i != j:
+
+    dv_i/dt = -sum_j m_j [f_i P_i/rho_i^2 dW(r,h_i)/dr + f_j P_j/rho_j^2 dW(r,h_j)/dr
+                          + Pi_ij dW_ij/dr] (x_i - x_j)/r
+    du_i/dt =  sum_j m_j [f_i P_i/rho_i^2 dW(r,h_i)/dr + Pi_ij/2 dW_ij/dr] (v_ij . x_ij)/r
+    v_sig,i over the pairs either kernel reaches."""
+    n = len(mass)
+    d, r = separations(position, lengths)
+    v = velocity[:, None, :] - velocity[None, :, :]
+    vdotr = np.einsum("ijk,ijk->ij", v, d)
+    hi, hj = h[:, None], h[None, :]
+    off_diagonal = ~np.eye(n, dtype=bool)
+    safe_r = np.where(off_diagonal, r, 1.0)
+    grad_sym = pair_dwdr(r, hi, hj, symmetrisation, kernel)
+    grad_i = dwdr(r, hi * np.ones_like(r), kernel)
+    grad_j = dwdr(r, hj * np.ones_like(r), kernel)
+    pi = monaghan_pi(vdotr, r * r, mean_length(hi, hj, symmetrisation), sound_speed[:, None],
+                     sound_speed[None, :], density[:, None], density[None, :], alpha, beta,
+                     eta2)
+    q = factor * pressure / density ** 2
+    m_over_r = np.where(off_diagonal, mass[None, :] / safe_r, 0.0)
+    pair_a = m_over_r * (q[:, None] * grad_i + q[None, :] * grad_j + pi * grad_sym)
+    acceleration = -np.einsum("ij,ijk->ik", pair_a, d)
+    pair_du = m_over_r * (q[:, None] * grad_i + 0.5 * pi * grad_sym) * vdotr
+    dudt = np.sum(pair_du, axis=1)
+    scale = (np.sum(np.abs(pair_a) * r, axis=1), np.sum(np.abs(pair_du), axis=1))
+    inside = off_diagonal & ((grad_sym != 0.0) | (grad_i != 0.0) | (grad_j != 0.0))
+    vsig = sound_speed[:, None] + sound_speed[None, :] - 3.0 * np.minimum(0.0, vdotr / safe_r)
+    signal_speed = np.maximum(2.0 * sound_speed, np.max(np.where(inside, vsig, 0.0), axis=1))
+    return acceleration, dudt, signal_speed, scale

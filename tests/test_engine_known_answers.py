@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 import reference_sph as ref
-from spf.density import density_sum, hydra_update, velocity_divergence_curl
+from spf.density import (GRAD_H_DENOMINATOR_FLOOR, density_sum, grad_h_factors, hydra_update,
+                         velocity_divergence_curl)
 from spf.hydro import VISCOSITY_DENSITIES, balsara_factor, hydro_forces, monaghan_viscosity
 from spf.integrator import run
 from spf.kernels import KERNELS, kernel_id
@@ -374,3 +375,64 @@ def test_energy_conserved_with_unequal_h(symmetrisation):
     assert np.max(h) / np.min(h) >= H_RATIO_MINIMUM
     energy = c["kinetic"] + c["thermal"]
     assert np.max(np.abs(energy - energy[0])) / energy[0] < ENERGY_TOLERANCE
+
+
+# ---------------------------------------------------------------- the grad-h equations
+DH_TOLERANCE = 1e-6  # the centred difference's error, O(step^2 h^2 W''') ~ 1e-10 relative,
+# is far below this; an analytic slip (a missing self term, 3 W for 2 W) is O(1)
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+def test_density_h_derivative_matches_a_finite_difference(kernel, periodic):
+    position, _, mass, h, _, box = random_gas(periodic)
+    offsets, index, _, _ = neighbour_list(position, 2.0 * h, box)
+    rho, count, rho_dh = (np.empty(len(mass)) for _ in range(3))
+    density_sum(position, mass, h, offsets, index, kernel_lengths(box),
+                symmetrisation_id("arithmetic"), kernel_id(kernel), rho, count,
+                density_dh=rho_dh)
+    expected = ref.density_dh_reference(position, mass, h, kernel, reference_lengths(box))
+    np.testing.assert_allclose(rho_dh, expected, rtol=DH_TOLERANCE,
+                               atol=DH_TOLERANCE * np.abs(expected).max())
+
+
+def test_grad_h_factor_formula_and_floor():
+    h = np.array([1.0, 1.0, 2.0])
+    rho = np.array([1.0, 2.0, 1.0])
+    rho_dh = np.array([0.0, -1.5, -1.5])  # 1 + h rho_dh / (3 rho) = 1, 0.75, 0 (floored)
+    np.testing.assert_allclose(grad_h_factors(h, rho, rho_dh),
+                               [1.0, 1.0 / 0.75, 1.0 / GRAD_H_DENOMINATOR_FLOOR])
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+@pytest.mark.parametrize("kernel", sorted(KERNELS))
+@pytest.mark.parametrize("symmetrisation", list(SYMMETRISATIONS))
+def test_grad_h_forces_match_reference(symmetrisation, kernel, periodic):
+    position, velocity, mass, h, density, pressure, sound_speed, box = gas_state(
+        periodic, symmetrisation, kernel)
+    factor = np.random.default_rng(3).uniform(0.7, 1.4, len(mass))  # any f_i: the loop's job
+    offsets, index, _, _ = neighbour_list(position, 2.0 * h, box)
+    n = len(mass)
+    acceleration, dudt, vsig = np.empty((n, 3)), np.empty(n), np.empty(n)
+    hydro_forces(position, velocity, mass, h, density, pressure, sound_speed, None, offsets,
+                 index, kernel_lengths(box), symmetrisation_id(symmetrisation), kernel_id(kernel),
+                 1.0, 2.0, 0.01, acceleration, dudt, vsig, np.empty((0, 3)), False,
+                 grad_h_factor=factor)
+    reference = ref.grad_h_hydro_reference(position, velocity, mass, h, density, pressure,
+                                           sound_speed, factor, symmetrisation, kernel,
+                                           lengths=reference_lengths(box))
+    assert_forces_match((acceleration, dudt, vsig), reference)
+
+
+@pytest.mark.parametrize("symmetrisation", ["arithmetic", "kernel"])
+def test_energy_conserved_by_the_grad_h_equations(symmetrisation):
+    particles = hot_medium_with_cold_knot()
+    result = run(particles, Box((1.0, 1.0, 1.0)),
+                 [Hydro(symmetrisation=symmetrisation, equations="grad_h"), Conservation()],
+                 t_end=10.0, n_steps=200, progress=False)
+    c = result.records["conservation"]
+    energy = c["kinetic"] + c["thermal"]
+    assert np.max(np.abs(energy - energy[0])) / energy[0] < ENERGY_TOLERANCE
+    drift = np.abs(c["momentum"][-1] - c["momentum"][0]).max()
+    scale = np.sum(result.particles.mass * np.linalg.norm(result.particles.velocity, axis=1))
+    assert drift / scale < 1e-13  # the pair term is antisymmetric: round-off only

@@ -22,7 +22,8 @@ SOD_L1_FAILING = tuple(f"L1 {field} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
                        for field in ("density", "pressure"))
 SOD_L1_REASON = ("on the particles SWIFT ran from, spf's Sod density and pressure L1 at 32 are "
                  "1.14x SWIFT minimal's, beyond the 4 % and 1 % by which SWIFT's two schemes "
-                 "differ (the peer rule); at 64 rho is 1.14x and P 1.09x")
+                 "differ (the peer rule): hydra's equations have no grad-h terms; with them "
+                 "(equations=grad_h) the gap is 2 % (docs/design.md)")
 
 
 @functools.lru_cache(maxsize=None)

@@ -7,6 +7,7 @@ so the options, their defaults and their validation live in one place.
 from dataclasses import dataclass
 
 from spf.density import SMOOTHING_MODES
+from spf.hydro import EQUATIONS
 from spf.kernels import KERNELS
 from spf.physics import Hydro
 from spf.symmetrisation import SYMMETRISATIONS
@@ -27,9 +28,14 @@ class HydroOptions:
     smoothing: str = parameter("hydra", "smoothing-length update: hydra (Thacker et al. 2000 "
                                "per-step update) or exact (neighbour-count solve)",
                                choices=SMOOTHING_MODES)
+    equations: str = parameter("hydra", "SPH equations: hydra (pair kernel, no grad-h terms; "
+                               "Thacker et al. 2000) or grad_h (each particle's own kernel "
+                               "with its grad-h factor, as SWIFT's minimal SPH)",
+                               choices=EQUATIONS)
 
 
 def hydro_spec(p, **extra):
     """spf.physics.Hydro from a scene's HydroOptions, plus scene-specific settings."""
     return Hydro(symmetrisation=p.symmetrisation, kernel=p.kernel, n_sph=p.n_sph, alpha=p.alpha,
-                 beta=p.beta, balsara=p.balsara, smoothing=p.smoothing, **extra)
+                 beta=p.beta, balsara=p.balsara, smoothing=p.smoothing, equations=p.equations,
+                 **extra)

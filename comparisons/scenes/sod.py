@@ -401,11 +401,59 @@ def claims(summaries, rows):
     return out
 
 
+# spf's settings nearest SWIFT minimal's (reference/peers/README.md), fixed from its documented
+# settings, not from a result: its equations (grad-h), its neighbour number (48 within the
+# kernel's support) and an h solved every step; spf's viscosity is kept (SWIFT's has another
+# mu, with no exact mapping onto Monaghan's)
+PEER_CONFIGURATION = {"equations": "grad_h", "n_sph": 48, "smoothing": "exact"}
+
 TIERS = {
     # the quick case runs from the particles SWIFT ran from, so the peer rule compares like
     # with like
     "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
     "full": {"res32": {"resolution": 32, "initial_particles": "peer"},
+             "res32 peer configuration": {"resolution": 32, "initial_particles": "peer",
+                                          **PEER_CONFIGURATION},
              "res64": {"resolution": 64},
+             "res64 peer configuration": {"resolution": 64, **PEER_CONFIGURATION},
              "res128": {"resolution": 128}},  # 128: 589,824 particles, SWIFT's default
 }
+
+
+def discussion(summaries, rows):
+    """Where spf's Sod error stands against SWIFT's, every number from the rows."""
+    from ..harness.claims import select
+
+    parts = []
+    for s in summaries:
+        ratios = {f: select(rows, check=f"L1 {f}: spf / SWIFT minimal", case=s["case"])
+                  for f in FIELDS}
+        if not all(ratios.values()):
+            continue
+        params = s.get("parameters", {})
+        equations = params.get("equations", "hydra")
+        text = ", ".join(f"{f} {ratios[f][0]['measured']:.3f}" for f in FIELDS)
+        parts.append(f"{s['case']} ({equations} equations, N_SPH {params.get('n_sph')}, "
+                     f"{params.get('smoothing')} h): L1 / SWIFT minimal's = {text}.")
+    if not parts:
+        return ""
+    text = ("On the particles SWIFT ran from, the ratios of spf's L1 to SWIFT minimal's are: "
+            + " ".join(parts) + " hydra's equations carry the pair kernel in the pressure "
+            "terms and no grad-h terms; SWIFT's minimal SPH solves the grad-h equations "
+            "(spf.hydro).")
+    pair = [s["case"] for s in summaries if s["case"] in ("res32", "res32 peer configuration")]
+    if len(pair) == 2:
+        def l1(case, name):
+            found = select(rows, check=name, case=case)
+            return found[0]["measured"] if found else float("nan")
+
+        total = f"L1 density in {WINDOW[0]} < x < {WINDOW[1]}"
+        # the feature windows hold per-particle means over their own particles: weight them by
+        # the share of the window's particles they hold, as the total does
+        fan = ("L1 density near rarefaction head", "L1 density near rarefaction tail")
+        gain = l1(pair[0], total) - l1(pair[1], total)
+        local = sum(l1(pair[0], name) - l1(pair[1], name) for name in fan)
+        text += (f" At resolution 32 the grad-h configuration lowers the density L1 by "
+                 f"{gain:.4f}; the per-particle L1 in the rarefaction's head and tail windows "
+                 f"falls by {local:.4f} (a mean over those windows' particles only).")
+    return text
