@@ -204,7 +204,7 @@ def test_ablation_rows_and_matrix_follow_the_settings():
     other = rows[ablation.ablation_name((("clump_preparation", "contrast100"),), claim)]
     assert other.passed and other.measured == pytest.approx(np.log10(41.0))
     text = drag_decelerating.tier_markdown(summaries)
-    assert "clump_preparation=contrast100" in text and "relaxed (default)" in text
+    assert "clump_preparation=contrast100" in text and "default settings" in text
     assert "1.61 +- " in text  # log10 41 with the realisations' error
 
 

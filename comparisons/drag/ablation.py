@@ -131,8 +131,9 @@ def claiming(all_runs):
     return [run for run in all_runs if run.params.get("compare_with_paper", True)]
 
 
-def ablation_name(setting, check):
-    return f"ablation [{cases.setting_label(dict(setting))}]: {check}"
+def ablation_name(setting, check, default=None):
+    """The row name of a claim's check at a setting: only the axes it changes are named."""
+    return f"ablation [{cases.setting_label(dict(setting), default)}]: {check}"
 
 
 def _by_setting(models, params_class, axes):
@@ -152,7 +153,7 @@ def tier_rows(summaries, params_class, paper_rows, claims):
     wanted = {claim.check for claim in claims}
     for setting, group in by_setting.items():
         if setting != default:
-            rows += [replace(r, check=ablation_name(setting, r.check))
+            rows += [replace(r, check=ablation_name(setting, r.check, default))
                      for r in paper_rows(group, params_class, axes) if r.check in wanted]
     return rows
 
@@ -199,7 +200,7 @@ def matrix_markdown(cells, default):
     settings = list(dict.fromkeys(c.setting for c in cells))
     if len(settings) < 2:
         return ""
-    labels = [cases.setting_label(dict(s)) + (" (default)" if s == default else "")
+    labels = ["default settings" if s == default else cases.setting_label(dict(s), default)
               for s in settings]
     lines = ["| claim | " + " | ".join(labels) + " |", "|---|" + "---|" * len(settings)]
     for claim in dict.fromkeys(c.claim for c in cells):

@@ -14,11 +14,14 @@ from spf.symmetrisation import SYMMETRISATIONS
 from . import runs
 from . import setup
 
-# The options the ablation varies, each with its values, the default first. The engine's
-# options (neighbour_count, density_estimate, viscosity_density, tc92 pairs) join here once
-# spf.physics.Hydro has them.
+# The options the ablation varies, each with its values, the default first (issue 12 item 3:
+# the engine's unstated choices, and the clump's preparation).
 ABLATION_AXES = {
     "clump_preparation": setup.CLUMP_PREPARATIONS,
+    "neighbour_count": ("support", "interacting"),
+    "density_estimate": ("symmetrised", "gather"),
+    "viscosity_density": ("arithmetic", "geometric", "harmonic"),
+    "tc92_pairs": setup.TC92_PAIRS,
 }
 # Settings that change several axes at once, tried beside the one-at-a-time settings (e.g. the
 # combination the one-at-a-time matrix points to): ({key: value, ...}, ...).
@@ -97,8 +100,11 @@ def decelerating_full_cases(params_class):
             cases[f"set2 M={label} n x{factor}"] = {**base, "number_density_factor": factor}
             cases[f"set3 M={label} rho x{factor}"] = {**base, "mass_density_factor": factor}
     # The open question whether the remoras follow the density estimate (gather vs symmetrised)
-    # joins here once spf.physics.Hydro has density_estimate: the x1 Mach 1/3 model in three
-    # realisations with {"density_estimate": "gather"}.
+    # (issue 12 item 6): the x1 Mach 1/3 model again with the gather density, three realisations
+    label, temperature, v = SET2_MODELS[0]
+    cases.update(realised(f"M={label} x1 gather density",
+                          {"temperature_k": temperature, "velocity_kms": v,
+                           "density_estimate": "gather"}))
     for factor in (1, 2, 5):
         for label, temperature, v in SET2_MODELS:
             cases[f"set3 geometric M={label} rho x{factor}"] = {
@@ -130,8 +136,11 @@ def settings(axes=None, combinations=None):
                                     else combinations)]
 
 
-def setting_label(setting):
-    return ", ".join(f"{k}={v}" for k, v in setting.items()) or "defaults"
+def setting_label(setting, default=None):
+    """'key=value, ...' of a setting; with ``default`` only the keys that differ from it."""
+    base = dict(default or {})
+    return ", ".join(f"{k}={v}" for k, v in dict(setting).items()
+                     if k not in base or base[k] != v) or "defaults"
 
 
 def ablation_cases(claim_models, params_class, axes=None):

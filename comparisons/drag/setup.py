@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spf.density import SMOOTHING_MODES
+from spf.density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS, SMOOTHING_MODES
+from spf.hydro import VISCOSITY_DENSITIES
 from spf.gravity import GRAVITY_METHODS
 from spf.gravity.softening import SOFTENING_KERNELS
 from spf.kernels import KERNELS
@@ -51,7 +52,9 @@ NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 
 # residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
 # The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
 # new Hydro option into the drag suite is a DragParams field plus its name here.
-ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta")
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta",
+                  "neighbour_count", "density_estimate", "viscosity_density")
+TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
 
 
 @dataclass(frozen=True)
@@ -90,6 +93,19 @@ class DragParams:
     alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
     beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
     smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    # The engine's choices the paper does not state (spf.physics.Hydro; docs/design.md), at
+    # spf's original settings; the ablation tier varies them
+    neighbour_count: str = parameter("support", "N_neigh of the h update: particles within 2 h_i "
+                                     "(support) or pairs with W_ij > 0 (interacting)",
+                                     choices=NEIGHBOUR_COUNTS)
+    density_estimate: str = parameter("symmetrised", "SPH density: the symmetrised pair kernel "
+                                      "or the gather sum with the particle's own h",
+                                      choices=DENSITY_ESTIMATES)
+    viscosity_density: str = parameter("arithmetic", "the mean density in the viscosity Pi_ij",
+                                       choices=VISCOSITY_DENSITIES)
+    tc92_pairs: str = parameter("all", "where the kernel's Thomas & Couchman gradient applies: "
+                                "every pair, pairs within the clump, or none (plain M4; the "
+                                "clump is still relaxed with it)", choices=TC92_PAIRS)
     glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
     clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
     # clump centre at x = start_fraction * L
@@ -249,9 +265,15 @@ def clump_state(p):
 
 
 def hydro(p, split_viscosity=False):
-    """spf.physics.Hydro with the run's ENGINE_OPTIONS and the drag suite's fixed settings."""
-    return Hydro(**{name: getattr(p, name) for name in ENGINE_OPTIONS},
-                 h_min=p.h_min_kpc * KPC, gamma=p.gamma, split_viscosity=split_viscosity)
+    """spf.physics.Hydro with the run's ENGINE_OPTIONS and the drag suite's fixed settings;
+    ``tc92_pairs`` picks the kernel's gradient pair by pair (spf.physics.Hydro.tc92_group)."""
+    options = {name: getattr(p, name) for name in ENGINE_OPTIONS}
+    if p.tc92_pairs == "none":
+        options["kernel"] = "cubic_spline"
+    elif p.tc92_pairs == "clump":
+        options["tc92_group"] = CLUMP
+    return Hydro(**options, h_min=p.h_min_kpc * KPC, gamma=p.gamma,
+                 split_viscosity=split_viscosity)
 
 
 def grazer_ids(p, count):
@@ -311,6 +333,10 @@ def parameter_problems(p):
     """The hot glass must be makeable, and N_SPH neighbours must fit in the periodic box."""
     n_hot = hot_particle_count(p)
     lines = glass_problems(n_hot, GlassParams.n_sph)  # the glass is made at its own N_SPH
+    if p.tc92_pairs != "all" and p.kernel != "cubic_spline_tc92":
+        lines.append(f"tc92_pairs = {p.tc92_pairs!r} chooses where the kernel's Thomas & "
+                     f"Couchman gradient applies; kernel {p.kernel!r} has none (valid with "
+                     "kernel 'cubic_spline_tc92')")
     fit = periodic_fit_problem((p.box_mpc,) * 3, n_hot / p.box_mpc ** 3, p.n_sph)
     return lines + ([f"the hot medium of {n_hot} particles: {fit}"] if fit else [])
 
