@@ -269,6 +269,9 @@ def judge(tier, planned, scenes, out, wall):
                         f"[{s['case']}]({s['out_dir']}/{s['figure']})" for s in figures) + ".")
             made = (scene.claims(summaries, scene_rows) if hasattr(scene, "claims")
                     else default_claims(scene, scene_rows))
+            for claim in made:  # a figure the tier did not draw is not shown
+                if claim.figure and not (out / claim.figure).exists():
+                    claim.figure, claim.caption = None, ""
             claims += made
     not_used = [c for c in planned if c.summary is None]
     if not_used:

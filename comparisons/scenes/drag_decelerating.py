@@ -194,3 +194,10 @@ def discussion(summaries, rows):
     from ..drag.report_text import decelerating_discussion
 
     return decelerating_discussion(summaries, rows)
+
+
+def claims(summaries, rows):
+    """The paper's statements this scene tests, for the report's first page."""
+    from ..drag.claims import decelerating_claims
+
+    return decelerating_claims(summaries, rows, NAME)

@@ -176,3 +176,10 @@ TIERS = {
     "full": cases.fixed_full_cases(Params),
     "ablation": cases.ablation_cases(cases.FIXED_CLAIM_MODELS, Params),
 }
+
+
+def claims(summaries, rows):
+    """The paper's statements this scene tests, for the report's first page."""
+    from ..drag.claims import fixed_claims
+
+    return fixed_claims(summaries, rows, NAME)
