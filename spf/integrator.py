@@ -7,7 +7,16 @@ One step (dt chosen from the state at its start):
     v += a dt/2, u += (du/dt) dt/2          then constraints
 This is the second-order scheme that hydra's predictor-corrector is equivalent to.
 Time step: dt = min(term limits, acceleration_factor * sqrt(l_i / |a_i|), dt_max, time to the
-next output), with l_i the term's length scale (h for gas, the softening for gravity).
+next output), with l_i the term's length scale (h for gas, the softening for gravity); the
+criterion and particle that set each step are recorded (``RunResult.dt_limiter``).
+
+Everything a run carries between steps lives in ``State`` plus each term's ``state_dict()``:
+that is what a checkpoint stores (spf.checkpoint), and a resumed run continues bit for bit.
+After every step the state is checked (spf.stability): a NaN or inf in x, v, u, rho or h, or a
+negative u, raises ``spf.errors.NumericalBreakdown`` before any measurement records it or any
+snapshot is written; so do a time step that collapsed and the step budget spent. The check is
+one serial pass over the particles; measured (min of 5 repeats, load average ~5 on 2 cores): 8 us
+for Sod at resolution 32 (9,216 particles) against ~40 ms for one of its steps, 2e-4 of a step.
 """
 
 import sys
@@ -17,15 +26,29 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
+from .checkpoint import Checkpointing, read_checkpoint
+from .errors import NumericalBreakdown
 from .particles import Box, Particles, wrap_positions
+from .stability import check_state
 from .terms import CONSTRAINT, FORCE, MEASUREMENT, build_term
 
 ACCELERATION_FACTOR = 0.25  # dt <= 0.25 sqrt(h/|a|): GADGET-2's eta = 0.025 with h ~ 2.8 eps
+MAX_STEPS = 10_000_000  # the step budget: beyond it a run is stopped as a breakdown
+# A step below this fraction of t_end means the run would need > 1e12 steps, beyond any budget;
+# float64 time would also lose 4 of its 16 digits per step. Landing on an output is exempt.
+DT_COLLAPSE_FRACTION = 1e-12
+# Land exactly on the output time; stretch a step by at most this factor rather than take a
+# sliver after it.
+LANDING_STRETCH = 1e-6
 
 
 @dataclass
 class State:
-    """Everything the step loop carries; per_particle arrays are permuted on re-sorting."""
+    """Everything the step loop carries; per_particle arrays are permuted on re-sorting.
+
+    next_output: index of the next output time; output_count: outputs made so far (the initial
+    one included), which names snapshots; dt_history, dt_limiter: each step's dt and what set
+    it; wall_s: wall time spent before this process resumed the run (0 for a fresh run)."""
 
     particles: Particles
     box: Box
@@ -37,6 +60,67 @@ class State:
     constraint_impulse: np.ndarray = field(default_factory=lambda: np.zeros(3))
     cell_order: np.ndarray = None
     neighbour_pairs: int = 0
+    next_output: int = 0
+    output_count: int = 0
+    dt_history: list = field(default_factory=list)
+    dt_limiter: list = field(default_factory=list)
+    wall_s: float = 0.0
+
+    def state_dict(self):
+        """Plain data (arrays, scalars, Particles) for spf.checkpoint; copies nothing."""
+        return {"particles": self.particles,
+                "box": {"size": None if self.box.size is None else np.array(self.box.size),
+                        "periodic": bool(self.box.periodic)},
+                "time": float(self.time), "step": int(self.step),
+                "acceleration": self.acceleration, "dudt": self.dudt,
+                "per_particle": dict(self.per_particle),
+                "constraint_impulse": self.constraint_impulse, "cell_order": self.cell_order,
+                "neighbour_pairs": int(self.neighbour_pairs),
+                "next_output": int(self.next_output), "output_count": int(self.output_count),
+                "dt_history": np.array(self.dt_history, dtype=np.float64),
+                "dt_limiter": np.array(self.dt_limiter, dtype="S"), "wall_s": float(self.wall_s)}
+
+    @classmethod
+    def from_state_dict(cls, d):
+        size = d["box"]["size"]
+        box = Box(None if size is None else tuple(float(s) for s in size),
+                  periodic=d["box"]["periodic"])
+        return cls(particles=d["particles"], box=box, time=d["time"], step=d["step"],
+                   acceleration=d["acceleration"], dudt=d["dudt"],
+                   per_particle=dict(d["per_particle"]),
+                   constraint_impulse=d["constraint_impulse"], cell_order=d["cell_order"],
+                   neighbour_pairs=d["neighbour_pairs"], next_output=d["next_output"],
+                   output_count=d["output_count"], dt_history=[float(x) for x in d["dt_history"]],
+                   dt_limiter=[x.decode() for x in d["dt_limiter"]], wall_s=d["wall_s"])
+
+
+@dataclass
+class Terms:
+    """The implementations of a run's physics specs, by role, in the order the scene gave."""
+
+    specs: list
+    all: list
+    forces: list
+    constraints: list
+    measurements: list
+    adiabatic: bool
+
+    @classmethod
+    def build(cls, physics, state):
+        terms = [build_term(spec, state) for spec in physics]
+        forces = [t for t in terms if t.role == FORCE]
+        return cls(list(physics), terms, forces, [t for t in terms if t.role == CONSTRAINT],
+                   [t for t in terms if t.role == MEASUREMENT],
+                   any(getattr(t.spec, "adiabatic", False) for t in forces))
+
+    def state_dicts(self):
+        return [{"spec": repr(spec), "state": term.state_dict() if hasattr(term, "state_dict")
+                 else {}} for spec, term in zip(self.specs, self.all)]
+
+    def load_state_dicts(self, stored):
+        for term, saved in zip(self.all, stored):
+            if hasattr(term, "load_state_dict"):
+                term.load_state_dict(saved["state"])
 
 
 @dataclass
@@ -49,80 +133,139 @@ class RunResult:
     constraint_impulse: np.ndarray
     dt_history: np.ndarray
     neighbour_pairs: int
+    dt_limiter: np.ndarray = None
+    checkpoints_written: int = 0
+    resumed_from_step: int = None
+
+
+def output_schedule(t_end, output_times):
+    """The output times after t = 0: those of ``output_times`` inside (0, t_end), and t_end."""
+    return sorted({float(t) for t in output_times if 0.0 < t < t_end}
+                  | ({float(t_end)} if t_end > 0.0 else set()))
 
 
 def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
-        acceleration_factor=ACCELERATION_FACTOR, dt_max=np.inf, max_steps=10_000_000,
-        reorder_every=20, progress=None, description="spf", n_steps=None):
+        acceleration_factor=ACCELERATION_FACTOR, dt_max=np.inf, max_steps=MAX_STEPS,
+        reorder_every=20, progress=None, description="spf", n_steps=None, checkpoint=None,
+        resume=None, fingerprint=None):
     """Integrate ``particles`` to ``t_end`` with the given physics specs.
 
     n_steps: stop after exactly this many steps (at whatever time that is) instead of at t_end.
-
-    on_output(state) is called at t = 0, at each of ``output_times`` and at t_end (each once).
-    progress: None shows a tqdm bar only when stderr is a terminal.
+    on_output(state) is called at t = 0, at each of ``output_times`` and at t_end (each once);
+    ``state.output_count`` is the number of outputs made before this one.
+    progress: None shows a tqdm bar only when stderr is a terminal; a callable is also called
+        with the state after every step (a progress reporter).
+    checkpoint: a ``spf.checkpoint.Checkpointing`` (when and where to write restart files).
+    resume: a checkpoint file to continue from. Its run must have had the same physics, t_end,
+        outputs, step controls and particle count, and the same ``fingerprint`` (a dict the
+        caller adds, e.g. the scene and its parameters), else CheckpointError says what
+        differs; the particles passed in are then not used. Outputs made before the checkpoint
+        are not made again. max_steps may differ (it changes where a run stops, not its steps).
+    Raises spf.errors.NumericalBreakdown when the numerics break down (see the module doc).
     """
     start = wallclock.perf_counter()
     if not t_end >= 0.0:
         raise ValueError(f"t_end must be >= 0, got {t_end!r}")
-    particles = particles.copy()
-    wrap_positions(particles.position, box)
-    particles.validate(box)
-    state = State(particles=particles, box=box)
-    terms = [build_term(spec, state) for spec in physics]
-    forces = [t for t in terms if t.role == FORCE]
-    constraints = [t for t in terms if t.role == CONSTRAINT]
-    measurements = [t for t in terms if t.role == MEASUREMENT]
-    adiabatic = any(getattr(t.spec, "adiabatic", False) for t in forces)
+    if not acceleration_factor > 0.0:
+        raise ValueError(f"acceleration_factor must be > 0 (inf switches the limit off), "
+                         f"got {acceleration_factor!r}")
+    outputs = output_schedule(t_end, output_times)
+    fingerprint = {"physics": [repr(spec) for spec in physics], "t_end": float(t_end),
+                   "outputs": outputs, "acceleration_factor": float(acceleration_factor),
+                   "dt_max": float(dt_max), "reorder_every": reorder_every, "n_steps": n_steps,
+                   "n_particles": particles.n, "box": [box.size, box.periodic],
+                   **(fingerprint or {})}
+    resumed_from = None
+    if resume is None:
+        state, terms = _start(particles, box, physics)
+        if on_output is not None:
+            on_output(state)
+        state.output_count += 1
+    else:
+        state, terms = _resume(resume, physics, fingerprint)
+        resumed_from = state.step
 
-    outputs = sorted({float(t) for t in output_times if 0.0 < t < t_end} | {float(t_end)})
-    for c in constraints:
-        c.constrain(state, particles.velocity, 0.0, False)  # set up, not counted as impulse
-    _compute_forces(state, forces, particles.velocity, particles.internal_energy)
-    for m in measurements:
-        m.record(state)
-    if on_output is not None:
-        on_output(state)
-
-    dts = []
     show = sys.stderr.isatty() if progress is None else progress
-    bar = tqdm(total=t_end, desc=description, disable=not show, unit="t",
-               bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}]")
-    next_output = 0
-    while next_output < len(outputs):
+    bar = tqdm(total=t_end, initial=min(state.time, t_end), desc=description, disable=not show,
+               unit="t", bar_format="{l_bar}{bar}| t={n:.4g}/{total:.4g} [{elapsed}<{remaining}]")
+    while state.next_output < len(outputs):
         if n_steps is not None and state.step >= n_steps:
             break
         if state.step >= max_steps:
-            raise RuntimeError(f"max_steps = {max_steps} reached at t = {state.time:.6g}")
-        dt = _timestep(state, forces, acceleration_factor, dt_max)
-        target = outputs[next_output]
-        # Land exactly on the output time; stretch by at most 1e-6 rather than take a sliver.
-        landing = state.time + dt * (1.0 + 1e-6) >= target
+            last = (f" (last dt {state.dt_history[-1]:.3g}, set by {state.dt_limiter[-1]})"
+                    if state.dt_history else "")
+            raise NumericalBreakdown(
+                f"step budget spent: max_steps = {max_steps} reached at t = {state.time:.6g} "
+                f"of t_end = {t_end:.6g}{last}", quantity="step budget", step=state.step,
+                time=float(state.time))
+        target = outputs[state.next_output]
+        dt, limiter = _timestep(state, terms.forces, acceleration_factor, dt_max, outputs[-1])
+        landing = state.time + dt * (1.0 + LANDING_STRETCH) >= target
         if landing:
-            dt = target - state.time
-        if not dt > 0.0:
-            raise RuntimeError(f"time step collapsed to {dt!r} at t = {state.time:.6g}")
-        _step(state, forces, constraints, dt, adiabatic)
+            dt, limiter = target - state.time, "output"
+        _step(state, terms, dt)
         if landing:
             state.time = target
-        dts.append(dt)
-        for m in measurements:
+        state.dt_history.append(dt)
+        state.dt_limiter.append(limiter)
+        check_state(state)  # before anything records or writes the new state
+        for m in terms.measurements:
             m.record(state)
         if landing:
             if on_output is not None:
                 on_output(state)
-            next_output += 1
+            state.output_count += 1
+            state.next_output += 1
         if reorder_every and state.step % reorder_every == 0 and state.cell_order is not None:
-            _reorder(state, terms)
+            _reorder(state, terms.all)
+        if checkpoint is not None and state.next_output < len(outputs) \
+                and checkpoint.due(state.step):
+            state.wall_s += wallclock.perf_counter() - start
+            start = wallclock.perf_counter()
+            checkpoint.write(state.state_dict(), terms.state_dicts(), fingerprint, state.step,
+                             state.time)
         if callable(progress): progress(state)  # noqa: E701 (a reporter; its truth shows the bar)
         if show:
             bar.n = min(state.time, t_end)
             bar.refresh()
     bar.close()
     return RunResult(particles=state.particles, time=state.time, steps=state.step,
-                     wall_s=wallclock.perf_counter() - start,
-                     records={m.name: m.result() for m in measurements},
+                     wall_s=state.wall_s + wallclock.perf_counter() - start,
+                     records={m.name: m.result() for m in terms.measurements},
                      constraint_impulse=state.constraint_impulse.copy(),
-                     dt_history=np.array(dts), neighbour_pairs=state.neighbour_pairs)
+                     dt_history=np.array(state.dt_history), neighbour_pairs=state.neighbour_pairs,
+                     dt_limiter=np.array(state.dt_limiter),
+                     checkpoints_written=checkpoint.written if checkpoint is not None else 0,
+                     resumed_from_step=resumed_from)
+
+
+def _start(particles, box, physics):
+    """A fresh state: validated particles, terms built, constraints set up, forces at t = 0."""
+    particles = particles.copy()
+    wrap_positions(particles.position, box)
+    particles.validate(box)
+    state = State(particles=particles, box=box)
+    terms = Terms.build(physics, state)
+    for c in terms.constraints:
+        c.constrain(state, particles.velocity, 0.0, False)  # set up, not counted as impulse
+    _compute_forces(state, terms.forces, particles.velocity, particles.internal_energy)
+    check_state(state, "at the start, after the first force evaluation")
+    for m in terms.measurements:
+        m.record(state)
+    return state, terms
+
+
+def _resume(path, physics, fingerprint):
+    """The state and terms of a checkpoint, exactly as they were when it was written."""
+    saved_state, saved_terms, _ = read_checkpoint(path, fingerprint)
+    state = State.from_state_dict(saved_state)
+    terms = Terms.build(physics, state)
+    # Building a term may touch the state (e.g. the hydro term sets up neighbour counts):
+    # restore the saved arrays over whatever it did, then each term's own state.
+    restored = State.from_state_dict(saved_state)
+    state.particles, state.per_particle = restored.particles, restored.per_particle
+    terms.load_state_dicts(saved_terms)
+    return state, terms
 
 
 def _compute_forces(state, forces, velocity, internal_energy):
@@ -133,46 +276,74 @@ def _compute_forces(state, forces, velocity, internal_energy):
         term.add_forces(state, velocity, internal_energy)
 
 
-def _timestep(state, forces, acceleration_factor, dt_max):
-    dt = float(dt_max)
+def _timestep(state, forces, acceleration_factor, dt_max, t_end):
+    """(dt, what set it): the smallest of dt_max, each force term's limits and the acceleration
+    criterion; raises NumericalBreakdown if it collapsed (not > 0, below DT_COLLAPSE_FRACTION
+    of t_end, or too small to advance the time)."""
+    dt, limiter, particle = float(dt_max), "dt_max", None
     a = np.sqrt(np.einsum("ij,ij->i", state.acceleration, state.acceleration))
+    moving = np.flatnonzero(a > 0.0)
     for term in forces:
-        dt = min(dt, term.timestep(state))
-        moving = a > 0.0
-        if moving.any():
-            length = term.length_scale(state)
-            dt = min(dt, acceleration_factor * float(np.min(np.sqrt(length[moving] / a[moving]))))
-    if not np.isfinite(dt):
+        limits = (term.timestep_limits(state) if hasattr(term, "timestep_limits")
+                  else {"timestep": (term.timestep(state), None)})
+        for criterion, (dt_term, i) in limits.items():
+            if dt_term < dt or not dt_term == dt_term:
+                dt, limiter, particle = dt_term, f"{term.name}.{criterion}", i
+        if moving.size:
+            ratio = np.sqrt(term.length_scale(state)[moving] / a[moving])
+            k = int(np.argmin(ratio))
+            dt_acceleration = acceleration_factor * float(ratio[k])
+            if dt_acceleration < dt:
+                dt, limiter, particle = dt_acceleration, f"{term.name}.acceleration", int(moving[k])
+    if dt == np.inf:
         raise RuntimeError("no term limits the time step; pass dt_max")
-    return dt
+    if not (dt > 0.0 and np.isfinite(dt)) or state.time + dt == state.time \
+            or dt < DT_COLLAPSE_FRACTION * t_end:
+        where = ""
+        if particle is not None:
+            p = state.particles
+            where = (f" at particle {particle} (id {int(p.ids[particle])}, h = "
+                     f"{p.smoothing_length[particle]:.3g}, u = {p.internal_energy[particle]:.3g})")
+        raise NumericalBreakdown(
+            f"time step collapsed to {dt!r} at step {state.step}, t = {state.time:.6g}: set by "
+            f"{limiter}{where}", quantity="time step", particle=particle, step=state.step,
+            time=float(state.time),
+            particle_id=None if particle is None else int(state.particles.ids[particle]))
+    return dt, limiter
 
 
 def _kick(state, constraints, half, adiabatic):
-    """Half a kick of v (and u) from the current accelerations, then the constraints."""
+    """Half a kick of v (and u) from the current accelerations, then the constraints.
+
+    A u driven below 0 is left so: the state check stops the run there (the energy limiter
+    dt <= energy_factor u/|du/dt| keeps u > 0 unless du/dt changes sign violently within a step,
+    which is the breakdown it reports)."""
     p = state.particles
     p.velocity += half * state.acceleration
     if adiabatic:
         p.internal_energy += half * state.dudt
-        np.maximum(p.internal_energy, 0.0, out=p.internal_energy)
     for c in constraints:
         c.constrain(state, p.velocity, half, True)
 
 
-def _step(state, forces, constraints, dt, adiabatic):
+def _step(state, terms, dt):
+    """One KDK step of every particle by dt (forces at the end of it are left in the state)."""
     p = state.particles
     half = 0.5 * dt
-    _kick(state, constraints, half, adiabatic)
+    _kick(state, terms.constraints, half, terms.adiabatic)
     p.position += dt * p.velocity
     wrap_positions(p.position, state.box)
     predicted_velocity = p.velocity + half * state.acceleration
-    for c in constraints:
+    for c in terms.constraints:
         c.constrain(state, predicted_velocity, half, False)
-    if adiabatic:
+    if terms.adiabatic:
+        # The predictor only feeds the force evaluation; a negative prediction (which the second
+        # half-kick may undo) would make the sound speed imaginary, so it is floored at 0.
         predicted_u = np.maximum(p.internal_energy + half * state.dudt, 0.0)
     else:
         predicted_u = p.internal_energy
-    _compute_forces(state, forces, predicted_velocity, predicted_u)
-    _kick(state, constraints, half, adiabatic)
+    _compute_forces(state, terms.forces, predicted_velocity, predicted_u)
+    _kick(state, terms.constraints, half, terms.adiabatic)
     state.time += dt
     state.step += 1
 

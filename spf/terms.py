@@ -4,6 +4,10 @@ Three roles, called by the step loop only when a scene asked for them:
 - force terms (``add_forces``): add accelerations and du/dt, and give a time-step limit;
 - constraints (``constrain``): act on velocities after each kick (and on predicted velocities);
 - measurements (``record``/``result``): read the state after each step.
+A term that carries state between steps beyond ``spf.integrator.State`` (a pair list, records)
+has ``state_dict()``/``load_state_dict(d)`` (plain arrays and scalars), so that a checkpoint
+holds it and a resumed run continues bit for bit; state derived from the particles alone (group
+masks) is rebuilt by the constructor instead.
 """
 
 import numpy as np
@@ -59,6 +63,19 @@ class HydroTerm:
             return
         offsets, index = permute_pairs(offsets, index, order)
         self.pairs = (offsets, index, built_at[order], radius[order], ids[order])
+
+    def state_dict(self):
+        pairs = None
+        if self.pairs is not None:
+            offsets, index, built_at, radius = self.pairs
+            pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius}
+        return {"first": self.first, "builds": self.builds, "pairs": pairs}
+
+    def load_state_dict(self, d):
+        self.first, self.builds = d["first"], d["builds"]
+        pairs = d["pairs"]
+        self.pairs = None if pairs is None else (pairs["offsets"], pairs["index"],
+                                                 pairs["built_at"], pairs["radius"])
 
     def _pair_list(self, state):
         """The pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet skin
@@ -130,17 +147,24 @@ class HydroTerm:
         state.per_particle["hydro_dudt"] = dudt
         state.neighbour_pairs = int(offsets[-1])
 
-    def timestep(self, state):
+    def timestep_limits(self, state):
+        """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,
+        energy_factor u_i/|du_i/dt|, each with the particle that sets it."""
         p = state.particles
-        signal_speed = state.per_particle["signal_speed"]
-        dt = self.spec.courant * float(np.min(p.smoothing_length / signal_speed))
+        courant = p.smoothing_length / state.per_particle["signal_speed"]
+        i = int(np.argmin(courant))
+        limits = {"courant": (self.spec.courant * float(courant[i]), i)}
         if self.spec.adiabatic:
             dudt = state.per_particle["hydro_dudt"]
-            falling = dudt < 0.0
-            if falling.any():
-                dt_u = self.spec.energy_factor * np.min(p.internal_energy[falling] / -dudt[falling])
-                dt = min(dt, float(dt_u))
-        return dt
+            falling = np.flatnonzero(dudt < 0.0)
+            if falling.size:
+                ratio = p.internal_energy[falling] / -dudt[falling]
+                k = int(np.argmin(ratio))
+                limits["energy"] = (self.spec.energy_factor * float(ratio[k]), int(falling[k]))
+        return limits
+
+    def timestep(self, state):
+        return min(dt for dt, _ in self.timestep_limits(state).values())
 
     def length_scale(self, state):
         return state.particles.smoothing_length
@@ -285,6 +309,13 @@ class GroupForceMeasurement:
     def result(self):
         return {"time": np.array(self.time), "force": np.array(self.force).reshape(-1, 3)}
 
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "force": np.array(self.force, dtype=np.float64).reshape(-1, 3)}
+
+    def load_state_dict(self, d):
+        self.time, self.force = [float(t) for t in d["time"]], list(d["force"])
+
 
 class ConservationMeasurement:
     """Total momentum (with the constraint impulse), kinetic and thermal energy, each step."""
@@ -306,6 +337,12 @@ class ConservationMeasurement:
         a = np.array(self.rows).reshape(-1, 9)
         return {"time": a[:, 0], "momentum": a[:, 1:4], "constraint_impulse": a[:, 4:7],
                 "kinetic": a[:, 7], "thermal": a[:, 8]}
+
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
 
 
 class TrackMeasurement:
@@ -330,6 +367,14 @@ class TrackMeasurement:
 
     def result(self):
         return {"time": np.array(self.time), **{k: np.array(v) for k, v in self.rows.items()}}
+
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "rows": {k: np.array(v) for k, v in self.rows.items()}}
+
+    def load_state_dict(self, d):
+        self.time = [float(t) for t in d["time"]]
+        self.rows = {k: list(v) for k, v in d["rows"].items()}
 
 
 class GroupMotionMeasurement:
@@ -376,6 +421,12 @@ class GroupMotionMeasurement:
         return {"time": a[:, 0], "centre": a[:, 1:4], "velocity": a[:, 4:7],
                 "half_mass_radius": a[:, 7], "rms_radius": a[:, 8]}
 
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
+
 
 class SamplesMeasurement:
     """Copies of the whole particle state at (the first step at or after) requested times."""
@@ -394,6 +445,14 @@ class SamplesMeasurement:
 
     def result(self):
         return self.samples
+
+    def state_dict(self):
+        return {"times": np.array(self.times, dtype=np.float64),
+                "samples": [{"time": t, "particles": particles} for t, particles in self.samples]}
+
+    def load_state_dict(self, d):
+        self.times = [float(t) for t in d["times"]]
+        self.samples = [(s["time"], s["particles"]) for s in d["samples"]]
 
 
 def minimum_image_centre(position, mass, lengths, periodic):

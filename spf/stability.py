@@ -1,0 +1,75 @@
+"""The per-step health check of the state: NaN or inf anywhere, or a negative internal energy,
+stops the run at the step it appears (``spf.errors.NumericalBreakdown``).
+
+One fused, serial pass over the particles reads the nine numbers a particle carries that the
+next step depends on (x, v, u, rho, h) and returns the first bad one, so the cost is one read of
+the state: a few microseconds per thousand particles, against milliseconds for the force loop
+(the integrator's docstring gives the measured ratio). Serial on purpose: the first bad index
+must not depend on the thread count, and the pass is memory-bound anyway.
+"""
+
+import numpy as np
+from numba import njit
+
+from .errors import NumericalBreakdown
+
+# What ``first_bad_value`` found, by code (0: nothing wrong).
+QUANTITIES = {1: "position", 2: "velocity", 3: "internal_energy", 4: "density",
+              5: "smoothing_length", 6: "internal_energy"}
+NEGATIVE_ENERGY = 6  # the code of a finite but negative internal energy
+
+
+@njit(cache=True)
+def first_bad_value(position, velocity, internal_energy, density, smoothing_length):
+    """(code, particle) of the first non-finite value in particle order, or of the first
+    negative internal energy; (0, -1) when the state is sound.
+
+    ``x - x == 0`` is False exactly for NaN and +-inf, so one subtraction tests finiteness.
+    """
+    n = position.shape[0]
+    for i in range(n):
+        for k in range(3):
+            x = position[i, k]
+            if not x - x == 0.0:
+                return 1, i
+        for k in range(3):
+            x = velocity[i, k]
+            if not x - x == 0.0:
+                return 2, i
+        u = internal_energy[i]
+        if not u - u == 0.0:
+            return 3, i
+        x = density[i]
+        if not x - x == 0.0:
+            return 4, i
+        x = smoothing_length[i]
+        if not x - x == 0.0:
+            return 5, i
+        if u < 0.0:
+            return NEGATIVE_ENERGY, i
+    return 0, -1
+
+
+def check_state(state, when="after the step"):
+    """Raise NumericalBreakdown naming the particle (index and id), the quantity, its value, how
+    many particles share the fault, the step and the time; return None if the state is sound."""
+    p = state.particles
+    code, index = first_bad_value(p.position, p.velocity, p.internal_energy, p.density,
+                                  p.smoothing_length)
+    if code == 0:
+        return None
+    quantity = QUANTITIES[code]
+    value = getattr(p, quantity)[index]
+    if code == NEGATIVE_ENERGY:
+        affected = int(np.count_nonzero(p.internal_energy < 0.0))
+        what = f"internal_energy of particle {index} (id {int(p.ids[index])}) went negative"
+    else:
+        array = getattr(p, quantity)
+        bad = ~np.isfinite(array)
+        affected = int(np.count_nonzero(bad.any(axis=1) if bad.ndim == 2 else bad))
+        what = f"{quantity} of particle {index} (id {int(p.ids[index])}) is not finite"
+    message = (f"numerical breakdown at step {state.step}, t = {state.time:.6g} ({when}): {what}: "
+               f"{np.asarray(value).tolist()} ({affected} of {p.n} particles affected)")
+    raise NumericalBreakdown(message, quantity=quantity, particle=int(index),
+                             particle_id=int(p.ids[index]), step=state.step,
+                             time=float(state.time))
