@@ -15,8 +15,9 @@ that is what a checkpoint stores (spf.checkpoint), and a resumed run continues b
 After every step the state is checked (spf.stability): a NaN or inf in x, v, u, rho or h, or a
 negative u, raises ``spf.errors.NumericalBreakdown`` before any measurement records it or any
 snapshot is written; so do a time step that collapsed and the step budget spent. The check is
-one serial pass over the particles; measured (min of 5 repeats, load average ~5 on 2 cores): 8 us
-for Sod at resolution 32 (9,216 particles) against ~40 ms for one of its steps, 2e-4 of a step.
+one serial pass over the particles; measured for Sod at resolution 32 (9,216 particles, one
+thread, min of 2000 checks and of 12 steps, 3 repeats, load average 4.8 on 2 cores): 40 us
+against 51-65 ms for one step, 6-8e-4 of a step.
 """
 
 import sys

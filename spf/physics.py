@@ -26,7 +26,8 @@ class Hydro:
     alpha, beta: Monaghan viscosity (1, 2: the standard values; the paper does not print them).
     eta2: the 0.01 h_ij^2 softening of mu_ij (Monaghan 1992).
     courant: dt <= courant h_i / v_sig,i (0.3, inferred; hydra's own factor is unpublished).
-    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred).
+    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred);
+        inf switches this limit off.
     adiabatic: False holds u fixed (isothermal relaxation of glasses and clumps).
     neighbour_skin: the pair list is built to 2h (1 + skin) and reused while the particles'
         motion stays inside the skin (0 rebuilds every step; results agree to round-off).
@@ -101,8 +102,13 @@ class Hydro:
             raise ValueError(f"Hydro.gamma must be > 1, got {self.gamma!r}")
         if not 0.0 <= self.neighbour_skin <= 1.0:
             raise ValueError(f"Hydro.neighbour_skin must be in [0, 1], got {self.neighbour_skin!r}")
-        if not 0.0 < self.courant <= 1.0:
-            raise ValueError(f"Hydro.courant must be in (0, 1], got {self.courant!r}")
+        # Above ~1 an explicit step outruns the signal across h and the run is expected to
+        # break down; such values are allowed for the stability stress tier, which shows it.
+        if not (0.0 < self.courant < float("inf")):
+            raise ValueError(f"Hydro.courant must be positive and finite, got {self.courant!r}")
+        if not self.energy_factor > 0.0:
+            raise ValueError(f"Hydro.energy_factor must be > 0 (inf switches the limit off), "
+                             f"got {self.energy_factor!r}")
 
 
 @dataclass(frozen=True)

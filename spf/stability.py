@@ -3,7 +3,7 @@ stops the run at the step it appears (``spf.errors.NumericalBreakdown``).
 
 One fused, serial pass over the particles reads the nine numbers a particle carries that the
 next step depends on (x, v, u, rho, h) and returns the first bad one, so the cost is one read of
-the state: a few microseconds per thousand particles, against milliseconds for the force loop
+the state: ~4 ns per particle, against ~6 us per particle for a step (Sod at resolution 32)
 (the integrator's docstring gives the measured ratio). Serial on purpose: the first bad index
 must not depend on the thread count, and the pass is memory-bound anyway.
 """

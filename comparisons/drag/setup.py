@@ -21,6 +21,7 @@ import numpy as np
 from spf.density import SMOOTHING_MODES
 from spf.gravity import GRAVITY_METHODS
 from spf.gravity.softening import SOFTENING_KERNELS
+from spf.integrator import ACCELERATION_FACTOR
 from spf.kernels import KERNELS
 from spf.particles import Box, Particles
 from reference.tittley2001 import DENSITY_CONTRAST as PAPER_DENSITY_CONTRAST
@@ -51,7 +52,8 @@ NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 
 # residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
 # The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
 # new Hydro option into the drag suite is a DragParams field plus its name here.
-ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta")
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta", "courant",
+                  "energy_factor")
 
 
 @dataclass(frozen=True)
@@ -90,6 +92,14 @@ class DragParams:
     alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
     beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
     smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    # step controls (comparisons.common.engine_options); acceleration_factor reaches the
+    # integrator through the runner's step_options
+    courant: float = parameter(Hydro.courant, "Courant factor: dt <= courant h_i / v_sig,i",
+                               above=0.0)
+    energy_factor: float = parameter(Hydro.energy_factor, "energy limit: dt <= energy_factor "
+                                     "u_i / |du_i/dt| where u falls", above=0.0)
+    acceleration_factor: float = parameter(ACCELERATION_FACTOR, "acceleration limit: dt <= "
+                                           "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
     clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
     # clump centre at x = start_fraction * L

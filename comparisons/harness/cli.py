@@ -101,6 +101,7 @@ def _run(args):
     out = Path(args.out) if args.out else Path("runs") / args.scene
     _, checks, summary = run_scene(scene, _parse_sets(args.set), out, ic=args.ic,
                                    existing="clear" if args.overwrite else "refuse",
+                                   checkpoint_every=args.checkpoint_every, resume=args.resume,
                                    force=args.force)
     _print_checks(checks)
     _out(f"{summary['steps']} steps, {summary['wall_s']:.1f} s, "
@@ -256,6 +257,13 @@ def build_parser():
                    help="clear an output folder that holds another run's files first")
     p.add_argument("--force", action="store_true",
                    help="run even if the estimated memory, steps or work exceed the limits")
+    p.add_argument("--checkpoint-every", metavar="SECONDS|STEPS",
+                   help="write a restart file to DIR/checkpoints every this many steps (500) "
+                        "or this much wall time (600s, 10m, 1h); the two newest are kept")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run in DIR from its newest restart file (same scene and "
+                        "parameters; the result is identical to an uninterrupted run at the "
+                        "same thread count); with none, start from the beginning")
     p.set_defaults(func=_run)
     p = command("score", help="judge another code's snapshots by a scene's own checks",
                 description="Read another SPH code's snapshot of a scene (GADGET/SWIFT HDF5 in "

@@ -34,10 +34,12 @@ from spf.snapshot import git_revision, read_initial_conditions, write_snapshot
 from ..common import checks as checks_module
 from ..common import cost as cost_module
 from ..common import parameters
+from ..common.engine_options import step_options
 from ..common.jsonio import write_json
 from .provenance import provenance
 from . import progress as progress_module
 from .outputs import RunFolder, move_into, output_path_problem
+from .restart import restart_options
 
 
 class SceneError(InputError):
@@ -132,7 +134,8 @@ def code_info(specs, scene=None):
         if isinstance(spec, Hydro):
             info.update(kernel=spec.kernel, symmetrisation=spec.symmetrisation,
                         n_sph=spec.n_sph, smoothing=spec.smoothing, alpha=spec.alpha,
-                        beta=spec.beta, balsara=spec.balsara, courant=spec.courant)
+                        beta=spec.beta, balsara=spec.balsara, courant=spec.courant,
+                        energy_factor=spec.energy_factor)
     info["physics"] = [repr(spec) for spec in specs]
     return info
 
@@ -169,7 +172,8 @@ def _box_text(box):
 
 
 def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case="",
-              write_snapshots=True, *, existing="clear", force=True):
+              write_snapshots=True, *, existing="clear", force=True, checkpoint_every=None,
+              resume=False):
     """Run a scene and return (result, checks, summary); write outputs when out_dir is given.
 
     existing: what to do with an output folder that holds a previous run's files: "refuse"
@@ -178,11 +182,17 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     comparisons.common.cost (the command line's default without --force).
     progress: None reports when stderr is not a terminal (a tqdm bar when it is), False is
     quiet on stderr, True shows the bar; run.log gets the records in every case.
+    checkpoint_every: "600s" or "500" (steps): restart files in out_dir/checkpoints; resume:
+    continue from the newest of them (comparisons.harness.restart; implies existing="resume").
     """
     p = resolve_params(scene, overrides)
     out = Path(out_dir) if out_dir is not None else None
     if out is not None and (problem := output_path_problem(out)):
         raise SceneError(problem)
+    # before any work: a bad interval, or a checkpoint of other parameters, is a usage error
+    restart = restart_options(out, checkpoint_every, resume, scene.NAME, params_dict(p), ic)
+    if resume:
+        existing = "resume"
     loaded, notes = None, []  # notes: (line, also on stderr)
     if ic is not None:
         loaded = load_initial_conditions(scene, p, ic)
@@ -196,11 +206,12 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
     if estimate is not None:  # for the log only; the notes of the file go to stderr too
         notes.append((f"{label}: {cost_module.summary(estimate)}", False))
     if out is None:
-        return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots)
+        return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots, restart)
     with RunFolder(out, {"scene": scene.NAME, "case": case}, existing) as folder:
         progress_module.push_log(folder.log)
         try:
-            return _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots)
+            return _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots,
+                        restart)
         except BaseException as error:
             kind = "stopped" if isinstance(error, KeyboardInterrupt) else "failed"
             folder.log(f"{label}: run {kind}: {type(error).__name__}: {error}")
@@ -209,7 +220,7 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
             progress_module.pop_log(folder.log)
 
 
-def _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots):
+def _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots, restart):
     start = time.perf_counter()
     label = f"{scene.NAME} {case}".strip()
     if progress is not False:
@@ -224,24 +235,23 @@ def _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots):
     info = code_info(specs, scene)
     parameters_used = params_dict(p)
     out = folder.path if folder is not None else None
+    options = {**step_options(p), **(scene.run_options(p) if hasattr(scene, "run_options") else {})}
     if out is not None:
         write_json(out / "params.json",
                    {"scene": scene.NAME, "case": case, "parameters": parameters_used,
-                    "code": info, "metrics_version": getattr(scene, "METRICS_VERSION", 0),
+                    "code": info, "run_options": options,
+                    "metrics_version": getattr(scene, "METRICS_VERSION", 0),
                     "initial_conditions": str(ic) if ic else "generated"})
-    counter = [0]
 
     def on_output(state):
         if out is None or not write_snapshots:
             return
-        write_snapshot(out / f"snapshot_{counter[0]:04d}.hdf5", state.particles, state.box,
-                       state.time, units=units, parameters=parameters_used, code=info)
-        counter[0] += 1
+        write_snapshot(out / f"snapshot_{state.output_count:04d}.hdf5", state.particles,
+                       state.box, state.time, units=units, parameters=parameters_used, code=info)
 
-    options = scene.run_options(p) if hasattr(scene, "run_options") else {}
     reporter = progress_module.ProgressReporter(label, p.t_end, show=progress)
     result = run(particles, box, specs, p.t_end, output_times=getattr(p, "output_times", ()),
-                 on_output=on_output, progress=reporter, description=label, **options)
+                 on_output=on_output, progress=reporter, description=label, **options, **restart)
     reporter.finish(result.time, result.steps)
     wall = time.perf_counter() - start
     checks = [dataclasses.replace(c, case=case) for c in scene.metrics(result, p)]
