@@ -16,7 +16,8 @@ def provenance_text(result, specs):
         parts[1:1] = [f"kernel {hydro.kernel}", f"N_SPH {hydro.n_sph}",
                       f"{hydro.symmetrisation} symmetrisation",
                       f"alpha {hydro.alpha:g} beta {hydro.beta:g}"
-                      + (" Balsara" if hydro.balsara else "")]
+                      + (" Balsara" if hydro.balsara else ""),
+                      f"Courant {hydro.courant:g} energy factor {hydro.energy_factor:g}"]
     return " | ".join(parts)
 
 

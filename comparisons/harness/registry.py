@@ -6,6 +6,8 @@ SCENE_MODULES = {  # in the order spf verify runs them and the report lists them
     "soundwave": "comparisons.scenes.soundwave",
     "sod": "comparisons.scenes.sod",
     "sedov": "comparisons.scenes.sedov",
+    "cold_clump": "comparisons.scenes.cold_clump",
+    "noisy_glass": "comparisons.scenes.noisy_glass",
     "gravity_forces": "comparisons.scenes.gravity_forces",
     "gravity_periodic": "comparisons.scenes.gravity_periodic",
     "gravity_orbits": "comparisons.scenes.gravity_orbits",

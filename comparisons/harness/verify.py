@@ -121,10 +121,49 @@ def _run_case(scene_name, case, overrides, run_dir, threads=None):
         import numba
 
         numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+    from spf.errors import NumericalBreakdown
+
     from .runner import run_scene
 
-    _, _, summary = run_scene(get_scene(scene_name), overrides, run_dir, case=case,
-                              write_snapshots=False)
+    scene = get_scene(scene_name)
+    start = time.perf_counter()
+    try:
+        _, _, summary = run_scene(scene, overrides, run_dir, case=case, write_snapshots=False)
+    except NumericalBreakdown as error:
+        summary = breakdown_summary(scene, overrides, run_dir, case, error,
+                                    time.perf_counter() - start)
+    return summary
+
+
+def breakdown_summary(scene, overrides, run_dir, case, error, wall):
+    """The summary of a case stopped by NumericalBreakdown, stored as its metrics.json (so
+    --resume reuses it like any other): the scene's ``breakdown_checks(error, p)`` rows if it
+    has the hook (e.g. info rows for a Courant-sweep case, which explores where runs break),
+    else one FAIL row with the fraction of t_end reached and the breakdown's message; and
+    "breakdown" with the step, time, quantity, particle and message."""
+    from dataclasses import replace
+
+    from ..common.checks import all_passed
+    from ..common.stress import breakdown_rows
+    from .runner import code_info
+
+    p = resolve_params(scene, overrides)
+    checks = [replace(c, case=case) for c in
+              getattr(scene, "breakdown_checks", breakdown_rows)(error, p)]
+    info = code_info(scene.physics(p), scene)
+    particles, _, _ = scene.initial_conditions(p)
+    summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
+               "wall_s": wall, "steps": int(error.step or 0), "n_particles": particles.n,
+               "neighbour_pairs": 0, "git_revision": info["git_revision"],
+               "revision": info["revision"], "clean": info["clean"],
+               "code_hash": info["code_hash"], "parameters": params_dict(p), "t_end": p.t_end,
+               "judged_checks": sum(c.judged for c in checks),
+               "passed": all_passed(checks) if any(c.judged for c in checks) else None,
+               "breakdown": {"step": error.step, "time": error.time, "quantity": error.quantity,
+                             "particle": error.particle,
+                             "particle_id": getattr(error, "particle_id", None),
+                             "message": str(error)}}
+    write_atomic(Path(run_dir) / "metrics.json", dumps(summary))
     return summary
 
 

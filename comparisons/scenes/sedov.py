@@ -29,9 +29,10 @@ from reference import peers, sedov
 from spf.kernels import kernel_id, kernel_w_array
 from spf.particles import Box, Particles
 from spf.physics import Conservation
+from spf.symmetrisation import SYMMETRISATIONS
 from spf.units import DIMENSIONLESS
 
-from ..common import checks
+from ..common import checks, stress
 from ..common.cost import Cost, courant_steps, smoothing_length
 from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
 from ..common.peer_rule import peer_bound
@@ -42,6 +43,7 @@ from ..common.profiles import (binned_profile, convergence_order, l1_per_particl
                        periodic_offset, profile_figure)
 
 NAME = "sedov"
+METRICS_VERSION = 1  # 1: "long enough" and Mach rows; rows beyond the similarity solution unjudged
 DESCRIPTION = ("Sedov-Taylor blast (SWIFT SedovBlast_3D: E = 1, rho0 = 1, P0 = 1e-6, gamma 5/3, "
                "t = 0.05) against the similarity solution")
 
@@ -74,6 +76,15 @@ OCTANT_SPREAD_TOLERANCE = 0.1
 # pre-asymptotic coarse end (R/h = 4.8 at 16^3).
 MINIMUM_L1_ORDER = 0.5
 FIELDS = ("density", "radial velocity", "pressure")
+# Long enough to measure: the energy starts in the N_SPH particles within ~2h of the centre;
+# the blast is self-similar only once its shock is well outside them, R >= 3 ambient h.
+MINIMUM_SHOCK_RADIUS_H = 3.0
+# The similarity solution holds until the shock meets its periodic images at R = 1/2 (the
+# half box); a 5 % margin keeps the spread-out SPH shock (~2h wide) away from them.
+IMAGE_RADIUS = 0.5 * 0.95
+USUAL_T_END = 0.05  # the scene's own t_end (SWIFT SedovBlast_3D); the stress tier runs 10x
+SWEEP_RESOLUTION = 32
+SWEEP_L1 = f"L1 density in {SHELL[0]} < r/R < {SHELL[1]} vs SWIFT at {SWEEP_RESOLUTION}"
 
 
 @dataclass(frozen=True)
@@ -88,7 +99,11 @@ class Params(HydroOptions):
     initial_particles: str = parameter("glass", "initial particles: the scene's own glass, or "
                                        "the ones the peer code ran from",
                                        choices=INITIAL_PARTICLES)
-    t_end: float = parameter(0.05, "end time", units="code time", above=0.0)
+    t_end: float = parameter(USUAL_T_END, "end time (past ~0.077 the shell meets its periodic "
+                             "images: the similarity rows are then kept but not judged)",
+                             units="code time", above=0.0)
+    ambient_pressure: float = parameter(PRESSURE, "ambient pressure P0 (the stress tier's strong "
+                                        "shock: 1e-10)", units="code pressure", above=0.0)
     output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     def __post_init__(self):
@@ -100,6 +115,9 @@ class Params(HydroOptions):
 def parameter_problems(p):
     if p.initial_particles == "peer":
         lines = peer_problems("sedov", p.resolution)
+        if p.ambient_pressure != PRESSURE:
+            lines.append(f"the peer's particles carry P0 = {PRESSURE:g}, not ambient_pressure = "
+                         f"{p.ambient_pressure:g}: use initial_particles=glass")
     else:
         lines = glass_problems(p.glass_n_per_side ** 3, p.n_sph)
         if p.resolution % p.glass_n_per_side:
@@ -110,12 +128,9 @@ def parameter_problems(p):
 
 
 def time_problems(p):
-    """The times at which the metrics hold: the profiles reach 1.2 R (the L1 shell), which must
-    fit inside the half box around the centre."""
-    t_max = (0.5 / SHELL[1] / sedov.sedov_xi0(GAMMA)) ** 2.5 * (DENSITY / ENERGY) ** 0.5
-    if p.t_end > t_max:
-        return [f"t_end = {p.t_end:g} puts the shell r < {SHELL[1]:g} R beyond half the unit "
-                f"box; valid: t_end <= {t_max:.4g}"]
+    """None: a t_end past the similarity solution's validity (the shell r < 1.2 R reaching the
+    half box, t ~ 0.077) is a long run of the stress tier, whose similarity rows ``metrics``
+    keeps but does not judge; energy and momentum still mean what they say."""
     return []
 
 
@@ -150,7 +165,7 @@ def initial_conditions(p):
     position = tile(glass, (repeats,) * 3, (edge,) * 3)
     n = len(position)
     mass = DENSITY / n
-    u = np.full(n, PRESSURE / ((GAMMA - 1.0) * DENSITY))
+    u = np.full(n, p.ambient_pressure / ((GAMMA - 1.0) * DENSITY))
     u += deposit_energy(position, mass, p.n_sph, p.kernel) / mass
     particles = Particles(position, np.zeros((n, 3)), np.full(n, mass), u)
     return particles, box(p), DIMENSIONLESS
@@ -290,12 +305,19 @@ def metrics(result, p):
     energy = conservation["kinetic"] + conservation["thermal"]
     measured = blast(particles.position, particles.velocity, particles.density,
                      particles.pressure, particles.mass, particles.internal_energy, t, energy[0])
-    h_ambient = float(np.median(particles.smoothing_length[r > 1.3 * radius]))
+    ahead = r > 1.3 * radius
+    # ambient h ahead of the shock; once the shock fills the box, the median h of all gas
+    h_ambient = float(np.median(particles.smoothing_length[ahead if ahead.any() else slice(None)]))
     rows = [checks.absolute(
         "shock radius r_peak/R", measured["peak radius"], 1.0,
         SHOCK_RADIUS_TOLERANCE_H * h_ambient / radius, "fraction of R",
         f"within {SHOCK_RADIUS_TOLERANCE_H:g} ambient h of R = {radius:.5f} (Sedov 1959)")]
-    rows += peer_rows(measured, p.resolution)
+    if p.ambient_pressure == PRESSURE:
+        rows += peer_rows(measured, p.resolution)
+    else:  # the peer ran P0 = 1e-6: its rows are kept for the record, not judged
+        rows += [checks.unjudged(c, f"the peer ran P0 = {PRESSURE:g}, this run "
+                                    f"{p.ambient_pressure:g}")
+                 for c in peer_rows(measured, p.resolution)]
     if not any(row.check.startswith("binned peak density") for row in rows):
         rows.append(checks.lower_bound(
             "peak density", measured["peak density"], DENSITY, "code",
@@ -306,9 +328,12 @@ def metrics(result, p):
         if not any(row.check.startswith(name) for row in rows):
             rows.append(checks.info(name, measured[f"L1 {field}"], "code",
                                     "no peer value at this resolution"))
+    lengths = max(1.0, t / USUAL_T_END)
     rows.append(checks.upper_bound(
-        "total energy drift", abs(energy[-1] - energy[0]) / energy[0], ENERGY_TOLERANCE,
-        "fraction", "pair-symmetric SPH conserves energy; KDK error only"))
+        "total energy drift", abs(energy[-1] - energy[0]) / energy[0],
+        ENERGY_TOLERANCE * lengths, "fraction", "pair-symmetric SPH conserves energy; KDK "
+        "error only" + (f"; {ENERGY_TOLERANCE:g} x {lengths:.3g} usual lengths (a drift "
+                        "growing at most linearly in time)" if lengths > 1.0 else "")))
     _, unit, fields = radial_fields(particles)
     momentum = np.abs((particles.mass[:, None] * particles.velocity).sum(axis=0)).max()
     radial_momentum = particles.mass * fields["radial velocity"]
@@ -321,14 +346,46 @@ def metrics(result, p):
         "octant spread of radial momentum", float(np.max(np.abs(per_octant / per_octant.mean()
                                                                  - 1.0))),
         OCTANT_SPREAD_TOLERANCE, "fraction", "max |p_octant/mean - 1|; a spherical blast has 0"))
+    rows.append(checks.lower_bound(
+        "shock radius R / ambient h", radius / h_ambient, MINIMUM_SHOCK_RADIUS_H, "h",
+        "long enough to measure: the shock is outside the deposition region"))
+    rows.append(checks.info(
+        "shock Mach number at t_end", 0.4 * radius / t / np.sqrt(GAMMA * p.ambient_pressure
+                                                                  / DENSITY), "",
+        "dR/dt = (2/5) R/t (Sedov 1959) over the ambient sound speed sqrt(gamma P0/rho0)"))
+    if radius > IMAGE_RADIUS:
+        # Past the periodic images the similarity solution judges nothing; energy, momentum
+        # and the run length still mean what they say.
+        why = (f"the shock (R = {radius:.3g}) has met its periodic images at R = 1/2; the "
+               "similarity solution no longer applies")
+        kept = ("total energy drift", "net momentum / sum m|v_r|", "shock radius R / ambient h")
+        rows = [c if c.check in kept else checks.unjudged(c, why) for c in rows]
+    if lengths > 1.0:
+        rows += stress.drift_rows(
+            stress.conservation_drift(conservation, particles),
+            energy_tolerance=ENERGY_TOLERANCE * lengths,
+            energy_reason=f"{ENERGY_TOLERANCE:g} x {lengths:.3g} usual lengths (linear growth)",
+            momentum_tolerance=MOMENTUM_ROUND_OFF, usual_time=USUAL_T_END)
     return rows
 
 
+def case_is_judged(overrides):
+    """Courant-sweep cases (other step controls) are judged across the sweep, not alone."""
+    return not any(key in overrides for key in stress.STEP_CONTROL_KEYS)
+
+
+breakdown_checks = stress.breakdown_rows
+
+
 def tier_checks(summaries):
-    """L1 convergence order of each field over the tier's resolutions (issue 3: 16, 32, 64)."""
+    """L1 convergence order of each field over the tier's resolutions (issue 3: 16, 32, 64);
+    in the stress tier, the Courant sweep's checks (comparisons.common.stress)."""
+    rows = stress.sweep_checks(summaries, SWEEP_L1)
+    # the ladder: cases at the default step controls, ambient pressure and length
+    summaries = [s for s in summaries if case_is_judged(s.get("overrides", {}))
+                 and not set(s.get("overrides", {})) & {"ambient_pressure", "t_end"}]
     resolutions = {s["case"]: int(s.get("overrides", {}).get("resolution", Params.resolution))
                    for s in summaries}
-    rows = []
     if len(set(resolutions.values())) < 2:
         return rows
     ladder = "->".join(str(n) for n in sorted(set(resolutions.values())))
@@ -354,6 +411,7 @@ def figure(result, p, out_dir):
                "xlim": (0.0, 0.5), "vlines": {"R": ref["shock_radius"]}}
               for name, values in fields.items()]
     panels[-1]["ylim"] = (0.0, 2.0 * np.nanmax(ref["internal energy u"][ref["r"] > 0.1]))
+    stress.write_drift(out_dir, result, USUAL_T_END)
     return profile_figure(Path(out_dir) / "sedov.png", panels, result, physics(p),
                           f"Sedov-Taylor blast, {particles.n} particles (R = "
                           f"{ref['shock_radius']:.4f} dotted)", ncols=2)
@@ -408,7 +466,26 @@ def claims(summaries, rows):
     return out
 
 
+def tier_markdown(summaries):
+    return stress.sweep_markdown(summaries, SWEEP_L1)
+
+
+def tier_figure(summaries, out_dir):
+    bound = ENERGY_TOLERANCE * 10.0
+    long_runs = [s for s in summaries if "t_end" in s.get("overrides", {})
+                 or "ambient_pressure" in s.get("overrides", {})]
+    return stress.stress_figure(
+        Path(out_dir) / "sedov_stress.png", "Sedov-Taylor blast",
+        sweep=(summaries, SWEEP_L1, f"resolution {SWEEP_RESOLUTION}: Courant sweep"),
+        drift=(long_runs, out_dir, {f"{bound:g} (10x length)": (bound, MOMENTUM_ROUND_OFF)}))
+
+
 TIERS = {
+    "stress": {
+        **stress.sweep_cases(SYMMETRISATIONS, base={"resolution": SWEEP_RESOLUTION}),
+        "strong shock P0=1e-10": {"resolution": 32, "ambient_pressure": 1e-10},
+        "10x usual length": {"resolution": 16, "t_end": 10 * USUAL_T_END},
+    },
     # 32^3, where both spf and SWIFT resolve the shell, from the particles SWIFT ran from
     "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
     "full": {"res16": {"resolution": 16},

@@ -31,9 +31,10 @@ import numpy as np
 
 from reference import peers, riemann
 from spf.particles import Box, Particles
+from spf.symmetrisation import SYMMETRISATIONS
 from spf.units import DIMENSIONLESS
 
-from ..common import checks
+from ..common import checks, stress
 from ..common.cost import Cost, courant_steps, smoothing_length
 from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
 from ..common.peer_rule import peer_bound
@@ -44,6 +45,7 @@ from ..common.profiles import (binned_profile, convergence_order, l1_per_particl
                        profile_figure)
 
 NAME = "sod"
+METRICS_VERSION = 1  # 1: the "long enough" row (shock travel in h)
 DESCRIPTION = ("Sod shock tube (SWIFT SodShock_3D geometry, 2 x 0.5 x 0.5, gamma 5/3, t = 0.2) "
                "against the exact Riemann solution")
 
@@ -69,7 +71,11 @@ SHOCK_POSITION_TOLERANCE_H = 1.0
 # L1 order between two resolutions: a contact, which SPH does not sharpen, limits L1 to order
 # ~1/2 even for perfect shocks; SWIFT measures 0.47-0.65; 0.4 allows one pair's noise.
 MINIMUM_L1_ORDER = 0.4
+# Long enough to measure: the shock forms over ~2-3 h; until it has moved 3 h from the
+# interface the profile is the smoothed initial jump, and L1 measures the initial smoothing.
+MINIMUM_SHOCK_TRAVEL_H = 3.0
 FIELDS = ("density", "velocity", "pressure")
+SWEEP_L1 = f"L1 density in {WINDOW[0]} < x < {WINDOW[1]}"  # what the stress tier's sweep plots
 
 
 @dataclass(frozen=True)
@@ -229,6 +235,11 @@ def metrics(result, p):
                                     p_star)
     near_shock = np.abs(x - features["shock"]) < FEATURE_HALF_WIDTH
     h_shock = float(np.median(particles.smoothing_length[near_shock]))
+    h_left = float(np.median(particles.smoothing_length[particles.group == 0]))
+    rows.append(checks.lower_bound(
+        "shock travel from the interface / h", (features["shock"] - INTERFACE) / h_left,
+        MINIMUM_SHOCK_TRAVEL_H, "h (left state)", "long enough to measure: the shock has left "
+        "the smoothed initial jump (Toro 2009 eq. 4.59 for its position)"))
     rows.append(checks.absolute(
         "shock position", measured_shock, features["shock"], SHOCK_POSITION_TOLERANCE_H * h_shock,
         "code length", f"within {SHOCK_POSITION_TOLERANCE_H:g} h (median h at the shock) of "
@@ -321,14 +332,25 @@ def pressure_blip(x, pressure, resolution, contact, p_star):
     return float(np.nanmax(mean) - p_star) / p_star
 
 
+def case_is_judged(overrides):
+    """Courant-sweep cases (other step controls) are judged across the sweep, not alone."""
+    return not any(key in overrides for key in stress.STEP_CONTROL_KEYS)
+
+
+breakdown_checks = stress.breakdown_rows
+
+
 def tier_checks(summaries):
-    """L1 convergence order between successive resolutions of a tier (issue 3: 32, 64, 128)."""
+    """L1 convergence order between successive resolutions of a tier (issue 3: 32, 64, 128);
+    in the stress tier, the Courant sweep's checks (comparisons.common.stress)."""
+    rows = stress.sweep_checks(summaries, SWEEP_L1)
     by_resolution = {}
     for s in summaries:
+        if not case_is_judged(s.get("overrides", {})):
+            continue
         resolution = int(s.get("overrides", {}).get("resolution", Params.resolution))
         by_resolution[resolution] = s
     ladder = sorted(by_resolution)
-    rows = []
     for low, high in zip(ladder[:-1], ladder[1:]):
         for field in FIELDS:
             name = f"L1 {field} in {WINDOW[0]} < x < {WINDOW[1]}"
@@ -407,7 +429,17 @@ def claims(summaries, rows):
 # mu, with no exact mapping onto Monaghan's)
 PEER_CONFIGURATION = {"equations": "grad_h", "n_sph": 48, "smoothing": "exact"}
 
+def tier_markdown(summaries):
+    return stress.sweep_markdown(summaries, SWEEP_L1)
+
+
+def tier_figure(summaries, out_dir):
+    return stress.stress_figure(Path(out_dir) / "sod_courant_sweep.png", "Sod shock tube",
+                                sweep=(summaries, SWEEP_L1, "resolution 32: Courant sweep"))
+
+
 TIERS = {
+    "stress": stress.sweep_cases(SYMMETRISATIONS, base={"resolution": 32}),
     # the quick case runs from the particles SWIFT ran from, so the peer rule compares like
     # with like
     "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
