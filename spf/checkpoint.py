@@ -153,33 +153,51 @@ def write_checkpoint(path, state_dict, term_dicts, fingerprint, step, time):
     return path
 
 
-def read_checkpoint(path, fingerprint=None):
-    """(state_dict, [term_dict, ...], attrs) from a checkpoint; with ``fingerprint``, raise
-    CheckpointError unless the file was written by a run with the same one (naming the keys
-    that differ)."""
+def _open(path):
     path = Path(path)
     try:
         f = h5py.File(path, "r")
     except OSError as error:
         raise CheckpointError(f"checkpoint {path} cannot be read: {error}") from None
-    with f:
-        if f.attrs.get("format") != FORMAT:
-            raise CheckpointError(f"{path} is not an spf checkpoint")
-        version = int(f.attrs.get("format_version", -1))
-        if version != FORMAT_VERSION:
-            raise CheckpointError(f"checkpoint {path} has format version {version}; this spf "
-                                  f"reads version {FORMAT_VERSION}")
-        if fingerprint is not None:
-            stored = json.loads(f.attrs["fingerprint"])
-            wanted = json.loads(canonical(fingerprint))
-            if stored != wanted:
-                keys = sorted(k for k in set(stored) | set(wanted)
-                              if stored.get(k) != wanted.get(k))
-                raise CheckpointError(
-                    f"checkpoint {path} was written by a different run ({', '.join(keys)} "
-                    f"differ: stored {[stored.get(k) for k in keys]!r}, now "
-                    f"{[wanted.get(k) for k in keys]!r}); rerun without --resume, or with the "
-                    "same parameters")
+    if f.attrs.get("format") != FORMAT:
+        f.close()
+        raise CheckpointError(f"{path} is not an spf checkpoint")
+    version = int(f.attrs.get("format_version", -1))
+    if version != FORMAT_VERSION:
+        f.close()
+        raise CheckpointError(f"checkpoint {path} has format version {version}; this spf "
+                              f"reads version {FORMAT_VERSION}")
+    return f
+
+
+def check_fingerprint(path, fingerprint, only=None):
+    """Raise CheckpointError naming the keys (of ``only``, default all) in which the
+    checkpoint's fingerprint differs from ``fingerprint``."""
+    with _open(path) as f:
+        stored = json.loads(f.attrs["fingerprint"])
+    wanted = json.loads(canonical(fingerprint))
+    keys = sorted(k for k in (only or set(stored) | set(wanted)) if stored.get(k) != wanted.get(k))
+    if keys:
+        differences = "; ".join(_difference(k, stored.get(k), wanted.get(k)) for k in keys)
+        raise CheckpointError(f"checkpoint {path} was written by a different run ({differences});"
+                              " rerun without --resume, or with the same parameters")
+
+
+def _difference(key, stored, wanted):
+    if isinstance(stored, dict) and isinstance(wanted, dict):
+        inner = sorted(k for k in set(stored) | set(wanted) if stored.get(k) != wanted.get(k))
+        return ", ".join(f"{key}.{k}: stored {stored.get(k)!r}, now {wanted.get(k)!r}"
+                         for k in inner)
+    return f"{key}: stored {stored!r}, now {wanted!r}"
+
+
+def read_checkpoint(path, fingerprint=None):
+    """(state_dict, [term_dict, ...], attrs) from a checkpoint; with ``fingerprint``, raise
+    CheckpointError unless the file was written by a run with the same one (naming the keys
+    that differ)."""
+    if fingerprint is not None:
+        check_fingerprint(path, fingerprint)
+    with _open(path) as f:
         attrs = {k: f.attrs[k] for k in f.attrs}
         return _read_tree(f["state"]), _read_tree(f["terms"]), attrs
 

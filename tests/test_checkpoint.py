@@ -138,3 +138,21 @@ def test_checkpoint_interval_parses(text, expected):
 def test_bad_checkpoint_interval_names_the_value(text):
     with pytest.raises(ValueError, match="--checkpoint-every"):
         parse_interval(text)
+
+
+def test_a_bad_checkpoint_interval_is_a_usage_error_before_any_work(tmp_path):
+    out = tmp_path / "run"
+    result = subprocess.run(_spf(["run", *SCENE, "--out", str(out), "--checkpoint-every",
+                                  "soon"]), capture_output=True, text=True)
+    assert result.returncode == 2
+    assert "--checkpoint-every expects" in result.stderr and "'soon'" in result.stderr
+    assert not out.exists()
+
+
+def test_resume_with_other_parameters_is_a_usage_error_naming_them(tmp_path):
+    from comparisons.harness.runner import SceneError
+
+    scene = get_scene("sedov")
+    run_scene(scene, {"resolution": 16, "t_end": 0.004}, tmp_path, checkpoint_every="2")
+    with pytest.raises(SceneError, match=r"parameters.t_end: stored 0.004, now 0.005"):
+        run_scene(scene, {"resolution": 16, "t_end": 0.005}, tmp_path, resume=True)

@@ -11,7 +11,7 @@ REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "r
             "metrics")
 OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
             "tier_figure", "case_is_judged", "discussion", "claims", "parameter_problems", "cost",
-            "box", "ic_defaults", "time_problems")
+            "box", "ic_defaults", "time_problems", "breakdown_checks")
 
 
 @runtime_checkable
@@ -56,6 +56,9 @@ OptionalHooks = {
                    "may omit (the run's log says when one was taken)",
     "time_problems": "time_problems(p) -> [str]: why the metrics do not hold at t_end (spf "
                      "score judges another code's snapshot at its time with them)",
+    "breakdown_checks": "breakdown_checks(error, p) -> [Check]: the rows of a case stopped by "
+                        "spf.errors.NumericalBreakdown (default: one FAIL row, see "
+                        "verify.breakdown_summary)",
 }
 
 

@@ -10,7 +10,8 @@ newest one and rewrites the same outputs.
 
 import sys
 
-from spf.checkpoint import Checkpointing, latest_checkpoint, parse_interval
+from spf.checkpoint import Checkpointing, check_fingerprint, latest_checkpoint, parse_interval
+from spf.errors import CheckpointError
 
 from ..common.jsonio import plain
 
@@ -40,6 +41,10 @@ def restart_options(out, checkpoint_every, resume, scene_name, parameters, ic, l
         if path is None:
             say(f"spf: no checkpoint in {directory}; starting {scene_name} from the beginning")
         else:
+            try:  # the scene's part of the record, before any work (the rest: spf.integrator)
+                check_fingerprint(path, options["fingerprint"], only=options["fingerprint"])
+            except CheckpointError as error:
+                raise SceneError(str(error)) from None
             say(f"spf: resuming {scene_name} from {path}")
             options["resume"] = path
     return options
