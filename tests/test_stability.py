@@ -11,7 +11,7 @@ import pytest
 from comparisons.common import checks, stress
 from comparisons.harness.registry import get_scene
 from comparisons.harness.runner import resolve_params
-from comparisons.harness.verify import run_case
+from comparisons.harness.verify import _run_case
 from spf.errors import NumericalBreakdown
 from spf.integrator import State, run
 from spf.particles import Box, Particles
@@ -110,12 +110,11 @@ def test_t_end_zero_is_the_initial_state_not_a_collapse():
 
 
 def test_verify_turns_a_sweep_breakdown_into_info_rows(tmp_path):
-    scene = get_scene("sod")
     overrides = {"resolution": 32, "courant": 10.0, **stress.COURANT_ALONE}
-    rows, summary = run_case(scene, overrides, tmp_path, case="sweep C=10")
+    summary = _run_case("sod", "sweep C=10", overrides, tmp_path)
     assert summary["breakdown"]["quantity"] in ("internal_energy", "time step")
-    assert summary["passed"] is None and all(not c.judged for c in rows)
-    assert (tmp_path / "metrics.json").exists()
+    assert summary["passed"] is None and all(r["kind"] == "info" for r in summary["checks"])
+    assert summary["code_hash"] and (tmp_path / "metrics.json").exists()
 
 
 def test_a_breakdown_at_the_default_step_controls_is_a_fail_with_the_fraction_reached():

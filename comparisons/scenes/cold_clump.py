@@ -249,6 +249,30 @@ def figure(result, p, out_dir):
     return path
 
 
+def tier_markdown(summaries):
+    """One line per case: what the clump did, from the stored rows."""
+    columns = (("mass kept", "clump mass within"), ("hot inside", "hot mass fraction"),
+               ("r_half change / h_c(0)", "max |r_half(t) - r_half(0)|"),
+               ("log2 density / t=0", "log2 of median clump density"),
+               ("max speed / c_hot", "max particle speed"),
+               ("crossings", "run length in clump"))
+    lines = ["| case | " + " | ".join(name for name, _ in columns) + " |",
+             "|---|" + "---|" * len(columns)]
+    for s in summaries:
+        cells = []
+        for _, start in columns:
+            row = next((r for r in s["checks"] if r["check"].startswith(start)), None)
+            if row is None or row["measured"] is None:
+                cells.append("-")
+            else:
+                mark = {True: "", False: " **FAIL**", None: " (info)"}[row["passed"]]
+                cells.append(f"{row['measured']:.3g}{mark}")
+        if "breakdown" in s:
+            cells = [f"stopped: {s['breakdown']['message']}"] + [""] * (len(columns) - 1)
+        lines.append(f"| {s['case']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 TIERS = {
     "quick": {}, "full": {},
     "stress": {
