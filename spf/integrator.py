@@ -14,7 +14,9 @@ Everything a run carries between steps lives in ``State`` plus each term's ``sta
 that is what a checkpoint stores (spf.checkpoint), and a resumed run continues bit for bit.
 After every step the state is checked (spf.stability): a NaN or inf in x, v, u, rho or h, or a
 negative u, raises ``spf.errors.NumericalBreakdown`` before any measurement records it or any
-snapshot is written; so do a time step that collapsed and the step budget spent. The check is
+snapshot is written; so do a time step that collapsed, the step budget spent, a force term
+refusing the state mid-run, and, in an energy-conserving run, a total energy twice its
+initial value (spf.stability.ENERGY_RUNAWAY_FACTOR). The check is
 one serial pass over the particles; measured for Sod at resolution 32 (9,216 particles, one
 thread, min of 2000 checks and of 12 steps, 3 repeats, load average 4.8 on 2 cores): 40 us
 against 51-65 ms for one step, 6-8e-4 of a step.
@@ -30,7 +32,7 @@ from tqdm import tqdm
 from .checkpoint import Checkpointing, read_checkpoint
 from .errors import NumericalBreakdown
 from .particles import Box, Particles, wrap_positions
-from .stability import check_state
+from .stability import check_energy, check_state, total_energy
 from .terms import CONSTRAINT, FORCE, MEASUREMENT, build_term
 
 ACCELERATION_FACTOR = 0.25  # dt <= 0.25 sqrt(h/|a|): GADGET-2's eta = 0.025 with h ~ 2.8 eps
@@ -66,6 +68,7 @@ class State:
     dt_history: list = field(default_factory=list)
     dt_limiter: list = field(default_factory=list)
     wall_s: float = 0.0
+    initial_energy: float = None  # K + U at t = 0 of an energy-conserving run, else None
 
     def state_dict(self):
         """Plain data (arrays, scalars, Particles) for spf.checkpoint; copies nothing."""
@@ -79,7 +82,8 @@ class State:
                 "neighbour_pairs": int(self.neighbour_pairs),
                 "next_output": int(self.next_output), "output_count": int(self.output_count),
                 "dt_history": np.array(self.dt_history, dtype=np.float64),
-                "dt_limiter": np.array(self.dt_limiter, dtype="S"), "wall_s": float(self.wall_s)}
+                "dt_limiter": np.array(self.dt_limiter, dtype="S"), "wall_s": float(self.wall_s),
+                "initial_energy": self.initial_energy}
 
     @classmethod
     def from_state_dict(cls, d):
@@ -92,7 +96,8 @@ class State:
                    constraint_impulse=d["constraint_impulse"], cell_order=d["cell_order"],
                    neighbour_pairs=d["neighbour_pairs"], next_output=d["next_output"],
                    output_count=d["output_count"], dt_history=[float(x) for x in d["dt_history"]],
-                   dt_limiter=[x.decode() for x in d["dt_limiter"]], wall_s=d["wall_s"])
+                   dt_limiter=[x.decode() for x in d["dt_limiter"]], wall_s=d["wall_s"],
+                   initial_energy=d.get("initial_energy"))
 
 
 @dataclass
@@ -105,6 +110,13 @@ class Terms:
     constraints: list
     measurements: list
     adiabatic: bool
+
+    @property
+    def conserve_energy(self):
+        """True when K + U is a constant of the motion: every force term conserves it (adiabatic
+        hydro; gravity's potential is not tracked) and nothing constrains the velocities."""
+        return (bool(self.forces) and not self.constraints
+                and all(getattr(t, "conserves_energy", False) for t in self.forces))
 
     @classmethod
     def build(cls, physics, state):
@@ -210,6 +222,8 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
         state.dt_history.append(dt)
         state.dt_limiter.append(limiter)
         check_state(state)  # before anything records or writes the new state
+        if state.initial_energy is not None:
+            check_energy(state, state.initial_energy)
         for m in terms.measurements:
             m.record(state)
         if landing:
@@ -251,6 +265,8 @@ def _start(particles, box, physics):
         c.constrain(state, particles.velocity, 0.0, False)  # set up, not counted as impulse
     _compute_forces(state, terms.forces, particles.velocity, particles.internal_energy)
     check_state(state, "at the start, after the first force evaluation")
+    if terms.conserve_energy:
+        state.initial_energy = total_energy(state.particles)
     for m in terms.measurements:
         m.record(state)
     return state, terms
@@ -343,7 +359,15 @@ def _step(state, terms, dt):
         predicted_u = np.maximum(p.internal_energy + half * state.dudt, 0.0)
     else:
         predicted_u = p.internal_energy
-    _compute_forces(state, terms.forces, predicted_velocity, predicted_u)
+    try:
+        _compute_forces(state, terms.forces, predicted_velocity, predicted_u)
+    except ValueError as error:
+        # The inputs were validated at the start, so a term refusing the state mid-run (e.g. a
+        # smoothing length grown past half the periodic box) means the numerics broke down.
+        raise NumericalBreakdown(
+            f"numerical breakdown at step {state.step + 1}, t = {state.time + dt:.6g}: the "
+            f"force evaluation refused the state: {error}", quantity="force evaluation",
+            step=state.step + 1, time=float(state.time + dt)) from error
     _kick(state, terms.constraints, half, terms.adiabatic)
     state.time += dt
     state.step += 1

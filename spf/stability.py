@@ -73,3 +73,39 @@ def check_state(state, when="after the step"):
     raise NumericalBreakdown(message, quantity=quantity, particle=int(index),
                              particle_id=int(p.ids[index]), step=state.step,
                              time=float(state.time))
+
+
+# Energy-conserving runs (adiabatic hydro only: no gravity, constraints or damping): the pair-
+# symmetric equations conserve K + U exactly in continuous time (Monaghan 1992 sec. 3) and the
+# KDK error at the default step controls is below 1 % of it (the Sedov and noisy-glass drift
+# rows); a total energy twice its initial value is a runaway, not an integration error, even
+# while every number is still finite (issue 10: too large a Courant factor heats the gas
+# exponentially and the run crawls on with ever shorter steps).
+ENERGY_RUNAWAY_FACTOR = 2.0
+
+
+def total_energy(particles):
+    """K + U = sum m (u + v^2 / 2)."""
+    v = particles.velocity
+    return float(np.dot(particles.mass,
+                        particles.internal_energy + 0.5 * np.einsum("ij,ij->i", v, v)))
+
+
+def check_energy(state, initial_energy):
+    """Raise NumericalBreakdown if the total energy exceeds ENERGY_RUNAWAY_FACTOR times its
+    initial value, naming the particle with the largest specific energy."""
+    p = state.particles
+    energy = total_energy(p)
+    if not energy > ENERGY_RUNAWAY_FACTOR * initial_energy:
+        return energy
+    specific = p.internal_energy + 0.5 * np.einsum("ij,ij->i", p.velocity, p.velocity)
+    index = int(np.argmax(specific))
+    message = (f"numerical breakdown at step {state.step}, t = {state.time:.6g}: the total "
+               f"energy K + U = {energy:.6g} is {energy / initial_energy:.3g} times its initial "
+               f"{initial_energy:.6g} in an energy-conserving run (a runaway); the largest "
+               f"specific energy is particle {index}'s (id {int(p.ids[index])}): "
+               f"u = {p.internal_energy[index]:.3g}, |v| = "
+               f"{float(np.linalg.norm(p.velocity[index])):.3g}")
+    raise NumericalBreakdown(message, quantity="total energy", particle=index,
+                             particle_id=int(p.ids[index]), step=state.step,
+                             time=float(state.time))

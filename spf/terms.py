@@ -50,6 +50,11 @@ class HydroTerm:
         self.handed_order = None  # the cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
+    @property
+    def conserves_energy(self):
+        """Adiabatic SPH conserves K + U (Monaghan 1992 sec. 3); isothermal runs do not."""
+        return self.spec.adiabatic
+
     def refresh(self, state):
         """Particles were re-sorted: permute the pair list if they were re-sorted by the order
         this term's last build handed out (the integrator's reordering), else drop it."""

@@ -16,7 +16,7 @@ from spf.errors import NumericalBreakdown
 from spf.integrator import State, run
 from spf.particles import Box, Particles
 from spf.physics import Conservation, Hydro
-from spf.stability import check_state
+from spf.stability import check_energy, check_state, total_energy
 
 
 def _noisy_box(n=600, seed=3):
@@ -66,9 +66,52 @@ def test_a_sound_state_passes():
     assert check_state(_state()) is None
 
 
+def test_a_runaway_of_the_total_energy_is_a_breakdown_naming_the_hottest_particle():
+    state = _state()
+    start = total_energy(state.particles)
+    assert check_energy(state, start) == start
+    state.particles.internal_energy[42] = 10.0 * start / state.particles.mass[42]
+    with pytest.raises(NumericalBreakdown, match=r"times its initial.*particle 42's \(id 1042\)"):
+        check_energy(state, start)
+
+
+def test_a_term_refusing_the_state_mid_run_is_a_breakdown(monkeypatch):
+    """A ValueError from a force term after the start (inputs were validated then) means the
+    state became unusable: NumericalBreakdown, not a traceback of the term."""
+    from dataclasses import dataclass
+
+    from spf import terms
+
+    @dataclass(frozen=True)
+    class Fragile:
+        fail_at_call: int = 3
+
+    class FragileTerm:
+        role, name, calls = terms.FORCE, "fragile", 0
+
+        def __init__(self, spec, state):
+            self.spec = spec
+
+        def add_forces(self, state, velocity, internal_energy):
+            FragileTerm.calls += 1
+            if FragileTerm.calls >= self.spec.fail_at_call:
+                raise ValueError("search radius exceeds half the periodic box")
+
+        def timestep(self, state):
+            return 0.01
+
+        def length_scale(self, state):
+            return np.ones(state.particles.n)
+
+    monkeypatch.setitem(terms.TERMS, Fragile, FragileTerm)
+    with pytest.raises(NumericalBreakdown, match="step 2.*refused the state: search radius"):
+        run(_noisy_box(), Box((1.0, 1.0, 1.0)), [Fragile()], 1.0, progress=False)
+
+
 def test_a_courant_factor_far_too_large_stops_the_run_before_any_output_sees_it():
-    """C = 8 with the other limits off: the energy of a particle goes negative within a few
-    steps; every state handed to on_output (the snapshot writer) is finite."""
+    """C = 8 with the other limits off: the gas heats without bound (or a particle's energy goes
+    negative) within a few steps; every state handed to on_output (the snapshot writer) is
+    finite."""
     seen = []
 
     def on_output(state):
@@ -82,7 +125,8 @@ def test_a_courant_factor_far_too_large_stops_the_run_before_any_output_sees_it(
                                                   Conservation()],
             0.5, output_times=(0.1, 0.2), on_output=on_output,
             acceleration_factor=math.inf, progress=False)
-    assert caught.value.step >= 1 and caught.value.quantity == "internal_energy"
+    assert caught.value.step >= 1
+    assert caught.value.quantity in ("internal_energy", "total energy")
     assert seen and all(seen)
 
 
