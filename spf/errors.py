@@ -36,7 +36,7 @@ class InputError(ValueError):
         super().__init__("; ".join(self.problems))
 
 
-class CheckpointError(ValueError):
+class CheckpointError(InputError):
     """A restart file that cannot be used: unreadable, of another format version, or made by a
     different run (other physics, parameters, particle count or output times). The command
     line treats it as an input error (exit code 2); the message names the file and the

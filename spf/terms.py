@@ -72,15 +72,18 @@ class HydroTerm:
     def state_dict(self):
         pairs = None
         if self.pairs is not None:
-            offsets, index, built_at, radius = self.pairs
-            pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius}
-        return {"first": self.first, "builds": self.builds, "pairs": pairs}
+            offsets, index, built_at, radius, ids = self.pairs
+            pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius,
+                     "ids": ids}
+        return {"first": self.first, "builds": self.builds, "pairs": pairs,
+                "handed_order": self.handed_order}
 
     def load_state_dict(self, d):
         self.first, self.builds = d["first"], d["builds"]
+        self.handed_order = d["handed_order"]
         pairs = d["pairs"]
         self.pairs = None if pairs is None else (pairs["offsets"], pairs["index"],
-                                                 pairs["built_at"], pairs["radius"])
+                                                 pairs["built_at"], pairs["radius"], pairs["ids"])
 
     def _pair_list(self, state):
         """The pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet skin

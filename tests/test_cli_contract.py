@@ -383,7 +383,7 @@ def test_compare_symmetrisation_exits_1_when_a_check_fails(tmp_path, capsys):
 def test_a_numerical_breakdown_exits_3_in_one_line(tmp_path, capsys, monkeypatch):
     def breaks_down(particles, box, physics, t_end, **kwargs):
         kwargs["on_output"](type("State", (), {"particles": particles, "box": box,
-                                               "time": 0.0})())
+                                               "time": 0.0, "output_count": 0})())
         raise NumericalBreakdown("density of particle 7 is nan at step 12, t = 0.031",
                                  quantity="density", particle=7, step=12, time=0.031)
 

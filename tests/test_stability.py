@@ -174,10 +174,10 @@ def test_spf_run_writes_no_snapshot_with_a_nan(tmp_path):
     out = tmp_path / "run"
     result = subprocess.run([sys.executable, "-m", "comparisons.harness.cli", "run", "sod",
                              "--set", "resolution=32", "--set", "courant=10",
-                             "--set", "acceleration_factor=inf", "--set", "energy_factor=inf",
+                             "--set", "courant_only=true",
                              "--set", "output_times=0.02,0.04,0.06", "--out", str(out)],
                             capture_output=True, text=True)
-    assert result.returncode != 0  # exit code 3 once the CLI maps NumericalBreakdown
+    assert result.returncode == 3, result.stderr
     assert "numerical breakdown" in result.stderr or "time step collapsed" in result.stderr
     assert not (out / "metrics.json").exists()
     snapshots = sorted(out.glob("snapshot_*.hdf5"))

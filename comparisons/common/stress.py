@@ -1,8 +1,8 @@
 """What the stability stress tier (``spf verify --tier stress``) shares across scenes.
 
 Courant sweeps. A sweep case runs a scene with the Courant factor C alone setting the step (the
-acceleration and energy limits switched off, energy_factor = acceleration_factor = inf: with
-them on, they take over above C ~ 1.5 and the sweep would measure them instead). Per
+acceleration and energy limits switched off, ``courant_only``: with them on, they take over
+above C ~ 1.5 and the sweep would measure them instead). Per
 symmetrisation it finds where the L1 error against the exact solution leaves the plateau of the
 default C0 and where the run breaks down, which NumericalBreakdown must report (the tier shows a
 broken case as rows, never a NaN snapshot). "Guarded" cases rerun the largest C with the
@@ -36,8 +36,8 @@ DEFAULT_COURANT = Hydro.courant
 TIME_ERROR_TOLERANCE = 0.1
 # "Converged in time": L1 within the same tenth of its value at the default C0.
 PLATEAU_TOLERANCE = TIME_ERROR_TOLERANCE
-COURANT_ALONE = {"acceleration_factor": math.inf, "energy_factor": math.inf}
-STEP_CONTROL_KEYS = ("courant", "energy_factor", "acceleration_factor")
+COURANT_ALONE = {"courant_only": True}
+STEP_CONTROL_KEYS = ("courant", "energy_factor", "acceleration_factor", "courant_only")
 
 
 def sweep_cases(symmetrisations, base=None, courants=SWEEP_COURANT, prefix="sweep"):
@@ -56,14 +56,13 @@ def sweep_cases(symmetrisations, base=None, courants=SWEEP_COURANT, prefix="swee
 
 def is_sweep(overrides):
     """A sweep case (Courant alone) by its parameters."""
-    return (float(overrides.get("energy_factor", Hydro.energy_factor)) == math.inf
-            and float(overrides.get("acceleration_factor", ACCELERATION_FACTOR)) == math.inf)
+    return bool(overrides.get("courant_only", False))
 
 
 def changes_step_controls(p):
     """True when a run's step controls differ from the defaults (a sweep or guarded case)."""
     return (p.courant != Hydro.courant or p.energy_factor != Hydro.energy_factor
-            or p.acceleration_factor != ACCELERATION_FACTOR)
+            or p.acceleration_factor != ACCELERATION_FACTOR or getattr(p, "courant_only", False))
 
 
 def breakdown_rows(error, p):

@@ -32,6 +32,7 @@ from spf.units import DIMENSIONLESS
 
 from ..common import checks
 from ..common.engine_options import HydroOptions, hydro_spec
+from ..common.parameters import parameter
 from .glass import cached_glass
 
 NAME = "cold_clump"
@@ -72,14 +73,19 @@ MINIMUM_CROSSINGS = 1.0
 
 @dataclass(frozen=True)
 class Params(HydroOptions):
-    density_contrast: float = 1e3  # chi = rho_clump / rho_hot
-    temperature_ratio: float = 1e3  # tau = T_hot / T_clump (tau = chi: pressure equilibrium)
-    clump_particles: int = 500
-    hold: bool = False  # True: the clump's centre-of-mass velocity is held at 0 (as drag_fixed)
-    crossings: float = 1.2  # run length in internal sound-crossing times R0 / c_cold
-    glass_n_per_side: int = 16
-    glass_seed: int = 0
-    output_times: tuple = ()
+    density_contrast: float = parameter(1e3, "chi = rho_clump / rho_hot", minimum=1.0)
+    temperature_ratio: float = parameter(1e3, "tau = T_hot / T_clump (tau = chi: pressure "
+                                         "equilibrium)", above=0.0)
+    clump_particles: int = parameter(500, "particles in the clump", units="particles",
+                                     minimum=2)
+    hold: bool = parameter(False, "hold the clump's centre-of-mass velocity at 0 (as "
+                                  "drag_fixed does at its speed)")
+    crossings: float = parameter(1.2, "run length in internal sound-crossing times R0 / c_cold",
+                                 units="R0/c_cold", above=0.0)
+    glass_n_per_side: int = parameter(16, "particles per side of the hot glass", units="particles",
+                                      minimum=1)
+    glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     @property
     def t_end(self):

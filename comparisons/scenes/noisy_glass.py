@@ -21,6 +21,7 @@ from spf.units import DIMENSIONLESS
 
 from ..common import checks
 from ..common.engine_options import HydroOptions, hydro_spec
+from ..common.parameters import parameter
 from ..common.stress import conservation_drift, drift_figure, drift_rows, stress_figure
 from . import glass as glass_scene
 
@@ -43,12 +44,14 @@ MINIMUM_LENGTH = 1.0
 
 @dataclass(frozen=True)
 class Params(HydroOptions):
-    mach: float = 0.3  # rms speed of the velocity noise / c
-    noise_seed: int = 0
-    glass_n_per_side: int = 16
-    glass_seed: int = 0
-    length: float = 1.0  # in units of the usual length (3 sound-crossing times)
-    output_times: tuple = ()
+    mach: float = parameter(0.3, "rms speed of the velocity noise / c", minimum=0.0)
+    noise_seed: int = parameter(0, "random seed of the velocity noise", minimum=0)
+    glass_n_per_side: int = parameter(16, "particles per side of the glass", units="particles",
+                                      minimum=1)
+    glass_seed: int = parameter(0, "random seed of the glass", minimum=0)
+    length: float = parameter(1.0, "run length in usual lengths (3 box sound-crossing times)",
+                              units="usual lengths", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
 
     @property
     def t_end(self):

@@ -99,9 +99,10 @@ class Params(HydroOptions):
     initial_particles: str = parameter("glass", "initial particles: the scene's own glass, or "
                                        "the ones the peer code ran from",
                                        choices=INITIAL_PARTICLES)
-    t_end: float = parameter(USUAL_T_END, "end time (past ~0.077 the shell meets its periodic "
-                             "images: the similarity rows are then kept but not judged)",
-                             units="code time", above=0.0)
+    t_end: float = parameter(USUAL_T_END, "end time", units="code time", above=0.0)
+    long_run: bool = parameter(False, "allow t_end past ~0.077, where the shell meets its "
+                               "periodic images: a conservation run whose similarity rows are "
+                               "kept but not judged (the stress tier's 10x run)")
     ambient_pressure: float = parameter(PRESSURE, "ambient pressure P0 (the stress tier's strong "
                                         "shock: 1e-10)", units="code pressure", above=0.0)
     output_times: tuple = parameter((), "extra snapshot times", units="code time", minimum=0.0)
@@ -128,9 +129,13 @@ def parameter_problems(p):
 
 
 def time_problems(p):
-    """None: a t_end past the similarity solution's validity (the shell r < 1.2 R reaching the
-    half box, t ~ 0.077) is a long run of the stress tier, whose similarity rows ``metrics``
-    keeps but does not judge; energy and momentum still mean what they say."""
+    """The times at which the metrics hold: the profiles reach 1.2 R (the L1 shell), which must
+    fit inside the half box around the centre; a ``long_run`` opts out (its similarity rows are
+    kept but not judged; energy and momentum still mean what they say)."""
+    t_max = (0.5 / SHELL[1] / sedov.sedov_xi0(GAMMA)) ** 2.5 * (DENSITY / ENERGY) ** 0.5
+    if p.t_end > t_max and not p.long_run:
+        return [f"t_end = {p.t_end:g} puts the shell r < {SHELL[1]:g} R beyond half the unit "
+                f"box; valid: t_end <= {t_max:.4g} (or long_run=true, a conservation run)"]
     return []
 
 
@@ -484,7 +489,7 @@ TIERS = {
     "stress": {
         **stress.sweep_cases(SYMMETRISATIONS, base={"resolution": SWEEP_RESOLUTION}),
         "strong shock P0=1e-10": {"resolution": 32, "ambient_pressure": 1e-10},
-        "10x usual length": {"resolution": 16, "t_end": 10 * USUAL_T_END},
+        "10x usual length": {"resolution": 16, "t_end": 10 * USUAL_T_END, "long_run": True},
     },
     # 32^3, where both spf and SWIFT resolve the shell, from the particles SWIFT ran from
     "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
