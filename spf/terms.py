@@ -4,6 +4,10 @@ Three roles, called by the step loop only when a scene asked for them:
 - force terms (``add_forces``): add accelerations and du/dt, and give a time-step limit;
 - constraints (``constrain``): act on velocities after each kick (and on predicted velocities);
 - measurements (``record``/``result``): read the state after each step.
+A term that carries state between steps beyond ``spf.integrator.State`` (a pair list, records)
+has ``state_dict()``/``load_state_dict(d)`` (plain arrays and scalars), so that a checkpoint
+holds it and a resumed run continues bit for bit; state derived from the particles alone (group
+masks) is rebuilt by the constructor instead.
 """
 
 import numpy as np
@@ -51,6 +55,11 @@ class HydroTerm:
         self.handed_order = None  # the gas's cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
+    @property
+    def conserves_energy(self):
+        """Adiabatic SPH conserves K + U (Monaghan 1992 sec. 3); isothermal runs do not."""
+        return self.spec.adiabatic
+
     def refresh(self, state):
         """Particles were re-sorted: permute the pair list if they were re-sorted by the order
         this term's last build handed out (the integrator's reordering), else drop it."""
@@ -65,6 +74,22 @@ class HydroTerm:
             return
         offsets, index = permute_pairs(offsets, index, order)
         self.pairs = (offsets, index, built_at[order], radius[order], ids[order])
+
+    def state_dict(self):
+        pairs = None
+        if self.pairs is not None:
+            offsets, index, built_at, radius, ids = self.pairs
+            pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius,
+                     "ids": ids}
+        return {"first": self.first, "builds": self.builds, "pairs": pairs,
+                "handed_order": self.handed_order}
+
+    def load_state_dict(self, d):
+        self.first, self.builds = d["first"], d["builds"]
+        self.handed_order = d["handed_order"]
+        pairs = d["pairs"]
+        self.pairs = None if pairs is None else (pairs["offsets"], pairs["index"],
+                                                 pairs["built_at"], pairs["radius"], pairs["ids"])
 
     def _pair_list(self, state, position, h):
         """The gas's pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet
@@ -149,19 +174,27 @@ class HydroTerm:
         state.per_particle["hydro_dudt"] = gas.expand(dudt)
         state.neighbour_pairs = int(offsets[-1])
 
-    def timestep(self, state):
+    def timestep_limits(self, state):
+        """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,
+        energy_factor u_i/|du_i/dt|, each with the particle that sets it."""
         p = state.particles
         gas = self.gas
-        signal_speed = gas.take(state.per_particle["signal_speed"])
-        dt = self.spec.courant * float(np.min(gas.take(p.smoothing_length) / signal_speed))
+        rows = np.arange(p.n) if gas.rows is None else gas.rows  # gas index -> particle index
+        courant = gas.take(p.smoothing_length) / gas.take(state.per_particle["signal_speed"])
+        i = int(np.argmin(courant))
+        limits = {"courant": (self.spec.courant * float(courant[i]), int(rows[i]))}
         if self.spec.adiabatic:
             dudt = gas.take(state.per_particle["hydro_dudt"])
-            falling = dudt < 0.0
-            if falling.any():
-                u = gas.take(p.internal_energy)
-                dt_u = self.spec.energy_factor * np.min(u[falling] / -dudt[falling])
-                dt = min(dt, float(dt_u))
-        return dt
+            falling = np.flatnonzero(dudt < 0.0)
+            if falling.size:
+                ratio = gas.take(p.internal_energy)[falling] / -dudt[falling]
+                k = int(np.argmin(ratio))
+                limits["energy"] = (self.spec.energy_factor * float(ratio[k]),
+                                    int(rows[falling[k]]))
+        return limits
+
+    def timestep(self, state):
+        return min(dt for dt, _ in self.timestep_limits(state).values())
 
     def length_scale(self, state):
         """h on the gas; infinite on collisionless particles, whose acceleration limit is
@@ -308,6 +341,13 @@ class GroupForceMeasurement:
     def result(self):
         return {"time": np.array(self.time), "force": np.array(self.force).reshape(-1, 3)}
 
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "force": np.array(self.force, dtype=np.float64).reshape(-1, 3)}
+
+    def load_state_dict(self, d):
+        self.time, self.force = [float(t) for t in d["time"]], list(d["force"])
+
 
 class ConservationMeasurement:
     """Total momentum (with the constraint impulse), kinetic and thermal energy, each step."""
@@ -329,6 +369,12 @@ class ConservationMeasurement:
         a = np.array(self.rows).reshape(-1, 9)
         return {"time": a[:, 0], "momentum": a[:, 1:4], "constraint_impulse": a[:, 4:7],
                 "kinetic": a[:, 7], "thermal": a[:, 8]}
+
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
 
 
 class TrackMeasurement:
@@ -353,6 +399,14 @@ class TrackMeasurement:
 
     def result(self):
         return {"time": np.array(self.time), **{k: np.array(v) for k, v in self.rows.items()}}
+
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "rows": {k: np.array(v) for k, v in self.rows.items()}}
+
+    def load_state_dict(self, d):
+        self.time = [float(t) for t in d["time"]]
+        self.rows = {k: list(v) for k, v in d["rows"].items()}
 
 
 class GroupMotionMeasurement:
@@ -399,6 +453,12 @@ class GroupMotionMeasurement:
         return {"time": a[:, 0], "centre": a[:, 1:4], "velocity": a[:, 4:7],
                 "half_mass_radius": a[:, 7], "rms_radius": a[:, 8]}
 
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
+
 
 class SamplesMeasurement:
     """Copies of the whole particle state at (the first step at or after) requested times."""
@@ -417,6 +477,14 @@ class SamplesMeasurement:
 
     def result(self):
         return self.samples
+
+    def state_dict(self):
+        return {"times": np.array(self.times, dtype=np.float64),
+                "samples": [{"time": t, "particles": particles} for t, particles in self.samples]}
+
+    def load_state_dict(self, d):
+        self.times = [float(t) for t in d["times"]]
+        self.samples = [(s["time"], s["particles"]) for s in d["samples"]]
 
 
 def minimum_image_centre(position, mass, lengths, periodic):

@@ -22,6 +22,7 @@ from spf.density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS, SMOOTHING_MODES
 from spf.hydro import VISCOSITY_DENSITIES
 from spf.gravity import GRAVITY_METHODS
 from spf.gravity.softening import SOFTENING_KERNELS
+from spf.integrator import ACCELERATION_FACTOR
 from spf.kernels import KERNELS
 from spf.particles import Box, Particles
 from reference.tittley2001 import DENSITY_CONTRAST as PAPER_DENSITY_CONTRAST
@@ -53,7 +54,8 @@ NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 
 # The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
 # new Hydro option into the drag suite is a DragParams field plus its name here.
 ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta",
-                  "neighbour_count", "density_estimate", "viscosity_density")
+                  "neighbour_count", "density_estimate", "viscosity_density", "courant",
+                  "energy_factor")
 TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
 
 
@@ -106,6 +108,14 @@ class DragParams:
     tc92_pairs: str = parameter("all", "where the kernel's Thomas & Couchman gradient applies: "
                                 "every pair, pairs within the clump, or none (plain M4; the "
                                 "clump is still relaxed with it)", choices=TC92_PAIRS)
+    # step controls (comparisons.common.engine_options); acceleration_factor reaches the
+    # integrator through the runner's step_options
+    courant: float = parameter(Hydro.courant, "Courant factor: dt <= courant h_i / v_sig,i",
+                               above=0.0)
+    energy_factor: float = parameter(Hydro.energy_factor, "energy limit: dt <= energy_factor "
+                                     "u_i / |du_i/dt| where u falls", above=0.0)
+    acceleration_factor: float = parameter(ACCELERATION_FACTOR, "acceleration limit: dt <= "
+                                           "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
     clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
     # clump centre at x = start_fraction * L
