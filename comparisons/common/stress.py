@@ -286,7 +286,10 @@ def drift_rows(drift, energy_tolerance, energy_reason, momentum_tolerance, usual
 
 
 def write_drift(out_dir, result, usual_time=None):
-    """Store a run's drift series as drift.json in its folder (the tier figure reads it)."""
+    """Store a run's drift series as drift.json in its folder (the tier figure reads it); None
+    for a record without the momentum series (``spf score``'s two snapshots of another code)."""
+    if "momentum" not in result.records.get("conservation", {}):
+        return None
     drift = conservation_drift(result.records["conservation"], result.particles)
     write_json(Path(out_dir) / "drift.json",
                {key: np.asarray(value).tolist() for key, value in drift.items()}
