@@ -215,15 +215,21 @@ def run_swift(swift, scene_name, p, ic, work, threads):
     return record
 
 
-def warm_up(work, threads):
-    """One short untimed spf run, so that numba's cache is compiled or loaded before timing."""
+# Warm-up runs: the smallest case of each scene for a few steps, so that numba's cache is compiled
+# or loaded and the scene's glass is relaxed and cached before anything is timed.
+WARM_UP = {"sod": ("resolution=32", "t_end=0.002"), "sedov": ("resolution=16", "t_end=0.0005")}
+
+
+def warm_up(scenes, work, threads):
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
-    command = [sys.executable, "-m", "comparisons.harness.cli", "run", "sod", "--set",
-               "resolution=32", "--set", "t_end=0.002", "--out", str(work / "warm_up")]
     work.mkdir(parents=True, exist_ok=True)
-    record = timed_process(command, Path(__file__).resolve().parent.parent, env,
-                           work / "warm_up.log")
-    print(f"warm-up spf run: {record['wall_s']:.1f} s wall (numba cache)", flush=True)
+    for scene_name in scenes:
+        sets = [arg for setting in WARM_UP[scene_name] for arg in ("--set", setting)]
+        command = [sys.executable, "-m", "comparisons.harness.cli", "run", scene_name, *sets,
+                   "--out", str(work / f"warm_up_{scene_name}")]
+        record = timed_process(command, Path(__file__).resolve().parent.parent, env,
+                               work / f"warm_up_{scene_name}.log")
+        print(f"warm-up {scene_name} (untimed): {record['wall_s']:.1f} s", flush=True)
 
 
 def side_by_side(problem, swift, work, repeats, threads):
@@ -374,7 +380,7 @@ def main(argv=None):
     if not args.swift.is_file():
         parser.error(f"--swift {args.swift}: no such file")
     print(f"{os.cpu_count()} cores; load average {load_average()}", flush=True)
-    warm_up(args.work.resolve(), args.threads)
+    warm_up(sorted({PROBLEMS[q][0] for q in args.problems}), args.work.resolve(), args.threads)
     for problem in args.problems:
         record = side_by_side(problem, args.swift.resolve(), args.work.resolve(), args.repeats,
                               args.threads)
