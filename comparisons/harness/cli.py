@@ -77,6 +77,15 @@ def _benchmark(args):
     return 0
 
 
+def _bench(args):
+    from .bench import bench
+
+    out, meta = bench(quick=args.quick, out=args.out, only=args.only, repeats=args.repeats)
+    print(f"bench: {out / 'bench.csv'}  figures: {', '.join(meta['figures'].values())}  "
+          f"({meta['duration_s']:.0f} s, {meta['cores']} cores)")
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(
         prog="spf",
@@ -137,6 +146,21 @@ def build_parser():
                    help="also time a tiny 'spf run glass' in a fresh process, twice")
     p.add_argument("--json", metavar="FILE", help="write the numbers to a JSON file")
     p.set_defaults(func=_benchmark)
+    p = sub.add_parser("bench", help="run time against error for every scene",
+                       description="Sweep each scene over resolution and the knobs that trade "
+                                   "speed for accuracy (N_SPH, Courant factor, opening angle, "
+                                   "mesh, step); write DIR/bench.csv (timings, particle updates "
+                                   "and the scene's metric rows per point) and "
+                                   "DIR/bench_SCENE.png (CPU time against error, Pareto front "
+                                   "and SWIFT's points).")
+    p.add_argument("--quick", action="store_true",
+                   help="small resolutions and few knobs, the cheap scenes only (minutes)")
+    p.add_argument("--out", metavar="DIR",
+                   help="output folder (default reports/bench, reports/bench_quick)")
+    p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
+    p.add_argument("--repeats", type=int, metavar="N",
+                   help="runs per point, the least CPU time kept (default 1 quick, 2 full)")
+    p.set_defaults(func=_bench)
     return parser
 
 
