@@ -60,8 +60,8 @@ SWIFT_H_SCALING = 1.0667
 SWIFT_DT = {"sod": (1e-7, 1e-2), "sedov": (1e-9, 1e-2)}
 SWIFT_FLAGS = {"sod": ["--hydro"], "sedov": ["--hydro", "--limiter"]}
 
-# Issue 11's targets for spf against SWIFT.
-TARGET_CPU_RATIO = {"sod": 1.0, "sedov": 1.5}
+# Issue 11's targets for spf against SWIFT (other problems are measured, with no target).
+TARGET_CPU_RATIO = {"sod64": 1.0, "sod128": 1.0, "sedov64": 1.5}
 TARGET_ENERGY_CHANGE = 1e-3  # Sedov: |Delta E / E| <= 1e-3
 # "Same shock radius": the radius is the centre of a 0.01-wide radial bin (sedov.BIN_WIDTH), so
 # two codes agree when their peaks sit in the same bin or the next.
@@ -292,7 +292,7 @@ def targets(record):
     """Issue 11's targets, judged from the record: (met, sentence)."""
     s, w = record["best"]["spf"], record["best"]["swift"]
     ratio = s["cpu_s"] / w["cpu_s"]
-    limit = TARGET_CPU_RATIO[record["scene"]]
+    limit = TARGET_CPU_RATIO.get(record["problem"], float("nan"))
     spf_e, swift_e = headline_errors(record, "spf"), headline_errors(record, "swift")
     if record["scene"] == "sod":
         fields = HEADLINE["sod"][:3]
@@ -317,9 +317,16 @@ def targets(record):
                 f"({'within' if energy_ok else 'beyond'} {TARGET_ENERGY_CHANGE:g})")
     met = ratio <= limit and accuracy
     verdict = "MET" if met else "MISSED"
-    return met, (f"target CPU spf/SWIFT <= {limit:g} at no worse accuracy: {verdict}; CPU ratio "
-                 f"{ratio:.2f}" + ("" if ratio <= limit else f" ({ratio / limit:.2f}x over)")
-                 + f"; {text}")
+    # CPU ratio = (particle updates ratio) x (CPU per update ratio): which of the two limits it.
+    updates = s["particle_updates"] / w["particle_updates"]
+    per_update = ratio / updates
+    target = (f"Target CPU spf/SWIFT <= {limit:g} at no worse accuracy: {verdict}"
+              if record["problem"] in TARGET_CPU_RATIO else "No issue-11 target at this size")
+    return met, (f"{target}. CPU ratio "
+                 f"{ratio:.2f}" + (f" ({ratio / limit:.2f}x over)" if ratio > limit else "")
+                 + f" = {updates:.2f} (particle updates: spf {s['steps']} global steps, SWIFT "
+                 f"{w['steps']} steps of its time bins) x {per_update:.2f} (CPU per particle "
+                 f"update); {text}.")
 
 
 def markdown(records):
@@ -363,12 +370,17 @@ def markdown(records):
 
 def _load(best_run):
     before, after = best_run["load_at_best"]
-    return f"{before[0]:.2f}/{before[1]:.2f}/{before[2]:.2f} -> {after[0]:.2f}/{after[1]:.2f}/{after[2]:.2f}"
+    return " -> ".join("/".join(f"{x:.2f}" for x in load) for load in (before, after))
+
+
+def _problem_order(path):
+    name = path.stem.removeprefix("side_by_side_")
+    return list(PROBLEMS).index(name) if name in PROBLEMS else len(PROBLEMS)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--swift", required=True, type=Path, help="the SWIFT binary")
+    parser.add_argument("--swift", type=Path, help="the SWIFT binary (e.g. swift-build/swift)")
     parser.add_argument("--problems", nargs="+", choices=list(PROBLEMS), default=["sod64"])
     parser.add_argument("--out", type=Path, default=Path("benchmarks/results"),
                         help="where side_by_side_PROBLEM.json and side_by_side.md go")
@@ -376,20 +388,23 @@ def main(argv=None):
                         help="scratch folder for the runs (snapshots are large)")
     parser.add_argument("--repeats", type=int, default=2, help="runs per code (minimum kept)")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--markdown-only", action="store_true",
+                        help="run nothing: rewrite side_by_side.md from the JSON files in --out")
     args = parser.parse_args(argv)
-    if not args.swift.is_file():
-        parser.error(f"--swift {args.swift}: no such file")
+    if args.markdown_only:
+        args.problems = []
+    elif args.swift is None or not args.swift.is_file():
+        parser.error(f"--swift {args.swift}: give the path of a SWIFT binary")
     print(f"{os.cpu_count()} cores; load average {load_average()}", flush=True)
-    warm_up(sorted({PROBLEMS[q][0] for q in args.problems}), args.work.resolve(), args.threads)
+    if args.problems:
+        warm_up(sorted({PROBLEMS[q][0] for q in args.problems}), args.work.resolve(), args.threads)
     for problem in args.problems:
         record = side_by_side(problem, args.swift.resolve(), args.work.resolve(), args.repeats,
                               args.threads)
         write_json(args.out / f"side_by_side_{problem}.json", record)
         print(markdown([record]), flush=True)
-    records = [json.loads(path.read_text()) for path in sorted(
-        args.out.glob("side_by_side_*.json"), key=lambda q: list(PROBLEMS).index(
-            q.stem.removeprefix("side_by_side_")) if q.stem.removeprefix("side_by_side_")
-        in PROBLEMS else 99)]
+    records = [json.loads(path.read_text())
+               for path in sorted(args.out.glob("side_by_side_*.json"), key=_problem_order)]
     write_atomic(args.out / "side_by_side.md", markdown(records))
     print(f"wrote {args.out / 'side_by_side.md'}")
 
