@@ -111,7 +111,6 @@ def scene_figure(sweep, rows, out_dir):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.ticker import NullFormatter
 
     entries = point_metrics(rows)
     if not entries or not sweep.panels:
@@ -140,25 +139,25 @@ def scene_figure(sweep, rows, out_dir):
                     color="k", lw=1.0, ls="--", label="Pareto front (spf)")
             ax.plot([cpu[i] for i in front], [errors[i] for i in front], "o", mfc="none",
                     mec="k", ms=11)
+        swift_x, swift_y = [], []
         for label, seconds, metrics, _, _ in swift_measured(sweep.swift) if sweep.swift else ():
             value = panel_value(panel, metrics)
             if math.isfinite(value):
+                swift_x.append(seconds)
+                swift_y.append(value)
                 ax.plot(seconds, value, "*", color="red", ms=12)
                 ax.annotate(label, (seconds, value), fontsize=7, color="red", xytext=(4, -9),
                             textcoords="offset points")
         for label, metrics in swift_readme(sweep.swift) if sweep.swift else ():
             value = panel_value(panel, metrics)
             if math.isfinite(value):
+                swift_y.append(value)
                 ax.axhline(value, color="red", ls=":", lw=0.8)
                 ax.annotate(label + ", no time", (0.02, value), xycoords=("axes fraction", "data"),
                             fontsize=6, color="red", xytext=(0, 2), textcoords="offset points")
-        finite = [e for e in errors if math.isfinite(e) and e > 0]
-        ax.set(xscale="log", xlabel="CPU time [s] (all threads of the run)", ylabel=panel.label,
+        ax.set(xlabel="CPU time [s] (all threads of the run)", ylabel=panel.label,
                title=f"{sweep.scene}: {panel.label}")
-        if finite:
-            ax.set_yscale("log")
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.set_minor_formatter(NullFormatter())  # log axes over < 1 decade crowd
+        _log_axes(ax, cpu + swift_x, errors + swift_y)
         ax.legend(fontsize=6, loc="best")
     timing = entries[labels[0]]["timing"]
     loads = [_value(entries[k]["timing"]["load_before"]) for k in labels]
@@ -171,6 +170,23 @@ def scene_figure(sweep, rows, out_dir):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _log_axes(ax, xs, ys):
+    """Log axes padded by a factor 1.6 each way and labelled at 1, 2, 5 x 10^k: a sweep often
+    spans less than a decade, where matplotlib's default log ticks carry no label."""
+    from matplotlib.ticker import FuncFormatter, LogLocator
+
+    for axis, data, setter, scale in ((ax.xaxis, xs, ax.set_xlim, ax.set_xscale),
+                                      (ax.yaxis, ys, ax.set_ylim, ax.set_yscale)):
+        data = [v for v in data if math.isfinite(v) and v > 0]
+        if not data:
+            continue
+        scale("log")
+        setter(min(data) / 1.6, max(data) * 1.6)
+        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.2g}"))
+        axis.set_minor_formatter(FuncFormatter(lambda value, _: ""))
 
 
 def _short(label, resolution):
