@@ -71,6 +71,17 @@ def test_peers_readme_parser_reads_the_tabulated_values(tmp_path):
     assert any(" 32 " in f" {x} " for x in labels) and any(" 64 " in f" {x} " for x in labels)
 
 
+def test_swift_points_come_from_the_side_by_side_records(tmp_path):
+    record = {"scene": "sod", "resolution": 64, "n_particles": 73728,
+              "best": {"swift": {"cpu_s": 40.0, "particle_updates": 1000,
+                                 "errors": {"L1 density in 0.6 < x < 1.5": 0.013}}}}
+    (tmp_path / "side_by_side_sod64.json").write_text(json.dumps(record))
+    (label, seconds, metrics, updates, n), = bench_figures.swift_measured("sod", tmp_path)
+    assert (label, seconds, updates, n) == ("SWIFT 64", 40.0, 1000, 73728)
+    assert metrics["L1 density in 0.6 < x < 1.5"][0] == 0.013
+    assert bench_figures.swift_measured("sedov", tmp_path) == []
+
+
 def test_bench_quick_smoke_writes_csv_figure_and_report_section(tmp_path, capsys):
     out = tmp_path / "bench"
     assert main(["bench", "--quick", "--only", "gravity_forces", "--out", str(out)]) == 0

@@ -213,14 +213,18 @@ def measure_point(sweep, overrides, repeats=1):
     return min(timings, key=lambda t: t["cpu_s"]), checks
 
 
-def warm_up(sweep):
+def warm_up(sweep, log=print):
     """One untimed short run of the scene's cheapest point: loads (or compiles) numba's cache."""
     if sweep.timer != "run" or not sweep.warm_up:
         return
     base = dict(sweep.base)
     if sweep.resolution:
         base[sweep.resolution] = min(sweep.quick_ladder or sweep.ladder)
-    run_scene(get_scene(sweep.scene), {**base, **sweep.warm_up}, progress=False)
+    try:
+        run_scene(get_scene(sweep.scene), {**base, **sweep.warm_up}, progress=False)
+    except Exception as error:  # a run this short may be too short for the scene's metrics
+        log(f"bench: warm-up of {sweep.scene} failed ({type(error).__name__}: {error}); its "
+            "first point's time includes loading numba's cache")
 
 
 def bench(quick=False, out=None, only=None, repeats=None, log=print):
@@ -242,7 +246,7 @@ def bench(quick=False, out=None, only=None, repeats=None, log=print):
     start = time.perf_counter()
     rows, figures = [], {}
     for sweep in sweeps:
-        warm_up(sweep)
+        warm_up(sweep, log)
         for label, knob, knob_value, overrides in points(sweep, quick, log):
             timing, checks = measure_point(sweep, overrides, repeats)
             log(f"bench {sweep.scene} [{label}]: {timing['cpu_s']:.3g} CPU-s, "

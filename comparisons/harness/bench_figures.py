@@ -64,10 +64,11 @@ def pareto_front(xy):
     return front
 
 
-def swift_measured(scene):
-    """[(label, cpu_s, {metric: (value, nan)})] from the side-by-side results for a scene."""
+def swift_measured(scene, results=SIDE_BY_SIDE):
+    """[(label, cpu_s, {metric: (value, nan)}, particle updates, N)] for a scene, from the
+    JSON files benchmarks/swift_side_by_side.py writes (SWIFT's least-CPU repeat)."""
     out = []
-    for path in sorted(SIDE_BY_SIDE.glob("side_by_side_*.json")):
+    for path in sorted(Path(results).glob("side_by_side_*.json")):
         record = json.loads(path.read_text())
         if record.get("scene") != scene:
             continue
