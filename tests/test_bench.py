@@ -34,6 +34,13 @@ def test_panel_sums_rows_and_takes_relative_errors_and_deficits():
                                      {"thetas": (0.5,)}) == 2.0
 
 
+def test_every_registered_scene_has_a_sweep():
+    from comparisons.harness.bench import SWEEPS
+    from comparisons.harness.registry import scene_names
+
+    assert sorted(s.scene for s in SWEEPS) == sorted(scene_names())
+
+
 def test_points_vary_one_knob_at_a_time_and_skip_knobs_the_scene_lacks():
     sweep = Sweep("sedov", "resolution", (16, 32), (16,), {"n_sph": (32, 52), "no_such": (1,)})
     messages = []

@@ -26,7 +26,8 @@ from pathlib import Path
 from types import SimpleNamespace
 
 from ..common.jsonio import write_json
-from .registry import get_scene, scene_names
+from ..scenes import sedov, sod
+from .registry import get_scene
 from .runner import SceneError, resolve_params, run_scene
 
 COLUMNS = ("scene", "point", "knob", "knob_value", "overrides", "n_particles", "steps",
@@ -71,8 +72,9 @@ class Sweep:
     quick: bool = True  # False: full sweep only (minutes per point)
 
 
-SOD_L1 = tuple(f"L1 {f} in 0.6 < x < 1.5" for f in ("density", "velocity", "pressure"))
-SEDOV_SHELL = "0.2 < r/R < 1.2"
+# The scenes' own row names (comparisons/scenes/sod.py, sedov.py metrics).
+SOD_L1 = tuple(f"L1 {f} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}" for f in sod.FIELDS)
+SEDOV_SHELL = f"{sedov.SHELL[0]} < r/R < {sedov.SHELL[1]}"
 N_SPH = {"n_sph": (32, 40, 64)}
 COURANT = {"courant": (0.15, 0.6)}
 
@@ -84,7 +86,8 @@ SWEEPS = (
     Sweep("sedov", "resolution", (16, 32, 64), (16,), {**N_SPH, **COURANT},
           {"n_sph": (32,), **COURANT},
           (Panel(f"L1 density in {SEDOV_SHELL}", (f"L1 density in {SEDOV_SHELL}",)),
-           Panel("1 - binned peak density / 4", ("peak density*",), offset=4.0, scale=4.0)),
+           Panel("1 - binned peak density / 4", ("peak density*",),
+                 offset=sedov.PEAK_DENSITY_EXACT, scale=sedov.PEAK_DENSITY_EXACT)),
           warm_up={"t_end": 0.0005}, swift="sedov"),
     Sweep("soundwave", "resolution", (16, 32, 64), (16,), {"n_sph": (33, 81), **COURANT},
           {}, (Panel("L1 v_x / (c_s A)", ("L1 v_x / (c_s A)",)),), warm_up={"t_end": 0.01}),

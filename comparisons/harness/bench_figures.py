@@ -17,7 +17,6 @@ from spf.snapshot import git_revision
 REPOSITORY = Path(__file__).resolve().parents[2]
 SIDE_BY_SIDE = REPOSITORY / "benchmarks" / "results"
 PEERS_README = REPOSITORY / "tests" / "data" / "peers" / "README.md"
-SOD_WINDOW = "0.6 < x < 1.5"
 
 
 def _value(row_value):
@@ -81,6 +80,8 @@ def swift_measured(scene, results=SIDE_BY_SIDE):
 
 def swift_readme(scene, readme=PEERS_README):
     """[(label, {metric: (value, nan)})]: the SWIFT minimal values the peers README tabulates."""
+    from .bench import SOD_L1
+
     if not Path(readme).exists():
         return []
     text = Path(readme).read_text()
@@ -89,9 +90,8 @@ def swift_readme(scene, readme=PEERS_README):
         for resolution, *values in re.findall(
                 r"\|\s*SWIFT minimal, Sod (\d+)\s*\|\s*([\d.]+)\s*\|\s*([\d.]+)\s*\|\s*([\d.]+)",
                 text):
-            names = [f"L1 {f} in {SOD_WINDOW}" for f in ("density", "velocity", "pressure")]
             out.append((f"SWIFT {resolution} (peers README)",
-                        {n: (float(v), float("nan")) for n, v in zip(names, values)}))
+                        {n: (float(v), float("nan")) for n, v in zip(SOD_L1, values)}))
     elif scene == "sedov":
         for resolution, radius, peak in re.findall(
                 r"Sedov at (\d+)\^3[^:]*:\s*SWIFT minimal ([\d.]+), ([\d.]+)", text):
