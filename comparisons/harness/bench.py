@@ -93,7 +93,9 @@ SWEEPS = (
           {}, (Panel("L1 v_x / (c_s A)", ("L1 v_x / (c_s A)",)),), warm_up={"t_end": 0.01}),
     Sweep("glass", "n_per_side", (8, 16, 24), (8,), {"n_sph": (32, 40, 64)}, {},
           (Panel("density rms scatter", ("density rms scatter",)),), warm_up={"t_end": 0.01}),
-    Sweep("gravity_forces", "n_particles", (1000, 10000, 100000), (1000,),
+    # Up to 3e4: the scene's metrics sum REBOUND's O(N^2) reference again for every point
+    # (minutes each at 1e5, which benchmarks/bench_gravity.py times on its own).
+    Sweep("gravity_forces", "n_particles", (1000, 10000, 30000), (1000,),
           {"thetas": ((0.3,), (0.4,), (0.7,), (1.0,))}, {"thetas": ((1.0,),)},
           (Panel("median relative force error",
                  ("tree theta = {thetas[0]:g}: median relative error",)),
