@@ -9,6 +9,7 @@ tests/data/peers/README.md gives without a time.
 
 import json
 import math
+import os
 import re
 from pathlib import Path
 
@@ -61,6 +62,22 @@ def pareto_front(xy):
             front.append(i)
             best = xy[i][1]
     return front
+
+
+def fronts(sweep, entries, cpu, errors):
+    """Pareto fronts as lists of point indices: one over all points of a scene run, whose error
+    falls with resolution (time buys accuracy); one per particle number for a force
+    evaluation, whose error at a given N is all the opening angle or mesh buys."""
+    labels = list(entries)
+    if sweep.timer == "run" or not sweep.resolution:
+        groups = [list(range(len(labels)))]
+    else:
+        by_n = {}
+        for i, label in enumerate(labels):
+            by_n.setdefault(_params(entries[label]).get(sweep.resolution), []).append(i)
+        groups = list(by_n.values())
+    return [[group[k] for k in pareto_front([(cpu[i], errors[i]) for i in group])]
+            for group in groups]
 
 
 def swift_measured(scene, results=SIDE_BY_SIDE):
@@ -134,10 +151,9 @@ def scene_figure(sweep, rows, out_dir):
                         else _short(labels[i], sweep.resolution))
                 ax.annotate(text, (cpu[i], errors[i]),
                             fontsize=6, xytext=(3, 3), textcoords="offset points")
-        front = pareto_front(list(zip(cpu, errors)))
-        if front:
+        for k, front in enumerate(fronts(sweep, entries, cpu, errors)):
             ax.step([cpu[i] for i in front], [errors[i] for i in front], where="post",
-                    color="k", lw=1.0, ls="--", label="Pareto front (spf)")
+                    color="k", lw=1.0, ls="--", label="Pareto front (spf)" if k == 0 else None)
             ax.plot([cpu[i] for i in front], [errors[i] for i in front], "o", mfc="none",
                     mec="k", ms=11)
         swift_x, swift_y = [], []
@@ -162,11 +178,13 @@ def scene_figure(sweep, rows, out_dir):
         ax.legend(fontsize=6, loc="best")
     timing = entries[labels[0]]["timing"]
     loads = [_value(entries[k]["timing"]["load_before"]) for k in labels]
+    under_load = ": times under load" if max(loads) > (os.cpu_count() or 1) else ""
     fig.text(0.01, 0.005, f"spf {timing['git_revision'] or git_revision()} | "
              f"NUMBA_NUM_THREADS {timing['threads']} | load (1 min) {min(loads):.1f}-"
-             f"{max(loads):.1f}: times under load | SWIFT: benchmarks/results (stars), "
-             "peers README (dotted)", fontsize=7, color="0.35", ha="left", va="bottom")
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+             f"{max(loads):.1f}{under_load}\nSWIFT minimal: benchmarks/results (stars), "
+             "tests/data/peers/README.md (dotted)", fontsize=7, color="0.35", ha="left",
+             va="bottom")
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = Path(out_dir) / f"bench_{sweep.scene}.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -203,8 +221,6 @@ def bench_section(bench_dir, relative_to=None):
     ``bench_dir`` holds bench.csv and bench.json (``spf bench --out``); figure links are made
     relative to ``relative_to`` (the report's folder), default ``bench_dir``.
     """
-    import os
-
     from .bench import SWEEPS, read_csv, rows_of
 
     bench_dir = Path(bench_dir)
@@ -261,6 +277,7 @@ def _front_text(sweep, rows):
     panel = sweep.panels[0]
     cpu = [_value(entries[k]["timing"]["cpu_s"]) for k in labels]
     errors = [panel_value(panel, entries[k]["metrics"], _params(entries[k])) for k in labels]
-    front = pareto_front(list(zip(cpu, errors)))
-    listed = "; ".join(f"{labels[i]} ({cpu[i]:.2g} CPU-s, {errors[i]:.3g})" for i in front)
+    listed = " | ".join("; ".join(f"{labels[i]} ({cpu[i]:.2g} CPU-s, {errors[i]:.3g})"
+                                  for i in front)
+                        for front in fronts(sweep, entries, cpu, errors) if front)
     return f"{sweep.scene}, Pareto front in {panel.label}: {listed or 'no finite points'}."
