@@ -21,6 +21,19 @@ def test_pareto_front_keeps_only_points_no_other_beats_in_time_and_error():
     assert bench_figures.pareto_front(xy) == [0, 1, 3]
 
 
+def test_force_evaluations_get_one_front_per_particle_number():
+    def entry(n, theta):
+        return {"timing": {"overrides": json.dumps({"n_particles": n, "thetas": [theta]})}}
+
+    entries = {"a": entry(1000, 0.5), "b": entry(1000, 1.0), "c": entry(10000, 0.5),
+               "d": entry(10000, 1.0)}
+    cpu, errors = [2.0, 1.0, 20.0, 10.0], [1.0, 2.0, 1.0, 2.0]
+    tree = Sweep("gravity_forces", "n_particles", timer="tree")
+    assert bench_figures.fronts(tree, entries, cpu, errors) == [[1, 0], [3, 2]]
+    run = Sweep("sod", "resolution")  # a scene run: one front over every resolution
+    assert bench_figures.fronts(run, entries, cpu, errors) == [[1, 0]]
+
+
 def test_panel_sums_rows_and_takes_relative_errors_and_deficits():
     metrics = {"a": (0.25, 0.0), "b": (0.5, 0.0), "drag": (4.0, 1.0),
                "peak density at 32": (3.0, 0.0)}
