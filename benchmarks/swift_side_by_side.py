@@ -322,6 +322,10 @@ def targets(record):
     per_update = ratio / updates
     target = (f"Target CPU spf/SWIFT <= {limit:g} at no worse accuracy: {verdict}"
               if record["problem"] in TARGET_CPU_RATIO else "No issue-11 target at this size")
+    if ratio > 1.0:
+        target += (". What limits it most: " + (
+            "the number of particle updates (spf's global step against SWIFT's time bins)"
+            if updates > per_update else "the CPU time per particle update"))
     return met, (f"{target}. CPU ratio "
                  f"{ratio:.2f}" + (f" ({ratio / limit:.2f}x over)" if ratio > limit else "")
                  + f" = {updates:.2f} (particle updates: spf {s['steps']} global steps, SWIFT "
