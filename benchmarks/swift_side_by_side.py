@@ -340,7 +340,20 @@ def markdown(records):
              "Times are the minimum over the repeats, on a shared machine: the load average "
              "(1/5/15 min, as uptime prints it) before and after the fastest run is given beside "
              "each number, and numbers taken under a load above the core count are slowed by "
-             "other jobs (the ratio suffers less than either time).", ""]
+             "other jobs (the ratio suffers less than either time). spf's revision is given per "
+             "problem; rerun the script to update a problem.", "",
+             "| problem | N | CPU spf / SWIFT | = particle updates | x CPU per update | "
+             "target |", "|---|---|---|---|---|---|"]
+    for record in records:
+        s, w = record["best"]["spf"], record["best"]["swift"]
+        ratio = s["cpu_s"] / w["cpu_s"]
+        updates = s["particle_updates"] / w["particle_updates"]
+        met, _ = targets(record)
+        target = (("met" if met else "missed") + f" (<= {TARGET_CPU_RATIO[record['problem']]:g})"
+                  if record["problem"] in TARGET_CPU_RATIO else "-")
+        lines.append(f"| {record['problem']} | {record['n_particles']:,} | {ratio:.2f} | "
+                     f"{updates:.2f} | {ratio / updates:.2f} | {target} |")
+    lines.append("")
     for record in records:
         s, w = record["best"]["spf"], record["best"]["swift"]
         build = record["swift_build"]
