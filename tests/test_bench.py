@@ -92,12 +92,12 @@ def test_peers_readme_parser_reads_the_tabulated_values(tmp_path):
 
 
 def test_swift_points_come_from_the_side_by_side_records(tmp_path):
-    record = {"scene": "sod", "resolution": 64, "n_particles": 73728,
+    record = {"scene": "sod", "resolution": 64, "n_particles": 73728, "threads": 2,
               "best": {"swift": {"cpu_s": 40.0, "particle_updates": 1000,
                                  "errors": {"L1 density in 0.6 < x < 1.5": 0.013}}}}
     (tmp_path / "side_by_side_sod64.json").write_text(json.dumps(record))
     (label, seconds, metrics, updates, n), = bench_figures.swift_measured("sod", tmp_path)
-    assert (label, seconds, updates, n) == ("SWIFT 64", 40.0, 1000, 73728)
+    assert (label, seconds, updates, n) == ("SWIFT 64, 2 threads", 40.0, 1000, 73728)
     assert metrics["L1 density in 0.6 < x < 1.5"][0] == 0.013
     assert bench_figures.swift_measured("sedov", tmp_path) == []
 
@@ -117,6 +117,10 @@ def test_bench_quick_smoke_writes_csv_figure_and_report_section(tmp_path, capsys
     assert (out / "bench_gravity_forces.png").stat().st_size > 0
     meta = json.loads((out / "bench.json").read_text())
     assert meta["figures"] == {"gravity_forces": "bench_gravity_forces.png"}
+    assert (out / "bench.md").read_text() == bench_figures.bench_section(out)
+    (out / "bench_gravity_forces.png").unlink()
+    assert main(["bench", "--replot", "--out", str(out)]) == 0  # figures from the CSV alone
+    assert (out / "bench_gravity_forces.png").stat().st_size > 0
     section = bench_figures.bench_section(out, relative_to=tmp_path)
     assert "bench/bench_gravity_forces.png" in section
     assert f"{meta['cores']} cores" in section and "| gravity_forces |" in section

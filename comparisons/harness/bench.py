@@ -238,7 +238,7 @@ def bench(quick=False, out=None, only=None, repeats=None, log=print):
 
     from .bench_figures import scene_figure
 
-    out = Path(out) if out is not None else Path("reports") / ("bench_quick" if quick else "bench")
+    out = Path(out) if out is not None else default_out(quick)
     out.mkdir(parents=True, exist_ok=True)
     repeats = repeats or (1 if quick else 2)
     sweeps = [sweep_for(name) for name in only] if only else [
@@ -272,6 +272,38 @@ def bench(quick=False, out=None, only=None, repeats=None, log=print):
             "scenes": [s.scene for s in sweeps],
             "figures": {k: Path(v).name for k, v in figures.items() if v}}
     write_json(out / "bench.json", meta)
+    _write_markdown(out)
+    return out, meta
+
+
+def _write_markdown(out):
+    """bench.md beside the CSV: the report section, readable on its own."""
+    from ..common.jsonio import write_atomic
+    from .bench_figures import bench_section
+
+    write_atomic(Path(out) / "bench.md", bench_section(out))
+
+
+def default_out(quick):
+    """reports/quick/bench or reports/full/bench: beside the verification report of the tier."""
+    return Path("reports") / ("quick" if quick else "full") / "bench"
+
+
+def replot(out):
+    """Redraw every figure of a finished bench from its bench.csv (no run)."""
+    from .bench_figures import scene_figure
+
+    out = Path(out)
+    rows = read_csv(out / "bench.csv")
+    meta = json.loads((out / "bench.json").read_text())
+    figures = {}
+    for name in meta["scenes"]:
+        path = scene_figure(sweep_for(name), rows_of(rows, name), out)
+        if path:
+            figures[name] = Path(path).name
+    meta["figures"] = figures
+    write_json(out / "bench.json", meta)
+    _write_markdown(out)
     return out, meta
 
 

@@ -80,17 +80,19 @@ def fronts(sweep, entries, cpu, errors):
             for group in groups]
 
 
-def swift_measured(scene, results=SIDE_BY_SIDE):
+def swift_measured(scene, results=SIDE_BY_SIDE, code="swift"):
     """[(label, cpu_s, {metric: (value, nan)}, particle updates, N)] for a scene, from the
-    JSON files benchmarks/swift_side_by_side.py writes (SWIFT's least-CPU repeat)."""
+    JSON files benchmarks/swift_side_by_side.py writes (the code's least-CPU repeat)."""
     out = []
     for path in sorted(Path(results).glob("side_by_side_*.json")):
         record = json.loads(path.read_text())
         if record.get("scene") != scene:
             continue
-        best = record["best"]["swift"]
+        best = record["best"][code]
         metrics = {k: (_value(v), float("nan")) for k, v in best["errors"].items()}
-        out.append((f"SWIFT {record['resolution']}", float(best["cpu_s"]), metrics,
+        name = "SWIFT" if code == "swift" else f"spf {record.get('spf_revision', '')}".strip()
+        out.append((f"{name} {record['resolution']}, {record.get('threads', '?')} threads",
+                    float(best["cpu_s"]), metrics,
                     best["particle_updates"], record["n_particles"]))
     return out
 
@@ -204,7 +206,7 @@ def _log_axes(ax, xs, ys):
         scale("log")
         setter(min(data) / 1.6, max(data) * 1.6)
         axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
-        axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.2g}"))
+        axis.set_major_formatter(FuncFormatter(lambda value, _: f"{float(f'{value:.2g}'):g}"))
         axis.set_minor_formatter(FuncFormatter(lambda value, _: ""))
 
 
@@ -254,9 +256,11 @@ def bench_section(bench_dir, relative_to=None):
                      f"| {updates:,} | {cpu:.3g} | {wall:.3g} | {updates / cpu:.3g} | "
                      f"{updates / wall:.3g} |")
     for sweep in SWEEPS:
-        for label, seconds, _, updates, n in swift_measured(sweep.swift) if sweep.swift else ():
-            lines.append(f"| {sweep.scene} ({label}, benchmarks/results) | - | {n:,} | - | "
-                         f"{updates:,} | {seconds:.3g} | - | {updates / seconds:.3g} | - |")
+        for code in ("spf", "swift") if sweep.swift else ():
+            for label, seconds, _, updates, n in swift_measured(sweep.swift, code=code):
+                lines.append(f"| {sweep.scene} ({label}, side by side) | - | {n:,} "
+                             f"| - | {updates:,} | {seconds:.3g} | - | {updates / seconds:.3g} "
+                             "| - |")
     lines += ["", "### Figures", "",
               "CPU time against error; dashed: spf's Pareto front (no other point is both "
               "faster and more accurate); red stars: SWIFT minimal SPH measured on the same "

@@ -78,9 +78,12 @@ def _benchmark(args):
 
 
 def _bench(args):
-    from .bench import bench
+    from .bench import bench, default_out, replot
 
-    out, meta = bench(quick=args.quick, out=args.out, only=args.only, repeats=args.repeats)
+    if args.replot:
+        out, meta = replot(args.out or default_out(args.quick))
+    else:
+        out, meta = bench(quick=args.quick, out=args.out, only=args.only, repeats=args.repeats)
     print(f"bench: {out / 'bench.csv'}  figures: {', '.join(meta['figures'].values())}  "
           f"({meta['duration_s']:.0f} s, {meta['cores']} cores)")
     return 0
@@ -156,10 +159,12 @@ def build_parser():
     p.add_argument("--quick", action="store_true",
                    help="small resolutions and few knobs, the cheap scenes only (minutes)")
     p.add_argument("--out", metavar="DIR",
-                   help="output folder (default reports/bench, reports/bench_quick)")
+                   help="output folder (default reports/full/bench; --quick reports/quick/bench)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
     p.add_argument("--repeats", type=int, metavar="N",
                    help="runs per point, the least CPU time kept (default 1 quick, 2 full)")
+    p.add_argument("--replot", action="store_true",
+                   help="run nothing: redraw the figures from DIR/bench.csv")
     p.set_defaults(func=_bench)
     return parser
 
