@@ -8,13 +8,18 @@ is silent (marked "inferred"); the run records every value.
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from .density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS
+from .hydro import EQUATIONS, VISCOSITY_DENSITIES
 from .kernels import kernel_id
 from .symmetrisation import symmetrisation_id
 
 
 @dataclass(frozen=True)
 class Hydro:
-    """SPH hydrodynamics: density, smoothing lengths, pressure and viscous forces.
+    """SPH hydrodynamics: density, smoothing lengths, pressure and viscous forces, of the gas
+    (particle_type 0); collisionless particles take part in gravity only (spf.species).
 
     symmetrisation: kernel | arithmetic (paper default) | harmonic | geometric.
     smoothing: ``hydra`` (Thacker et al. 2000 per-step update) or ``exact`` (count solve).
@@ -22,10 +27,26 @@ class Hydro:
     alpha, beta: Monaghan viscosity (1, 2: the standard values; the paper does not print them).
     eta2: the 0.01 h_ij^2 softening of mu_ij (Monaghan 1992).
     courant: dt <= courant h_i / v_sig,i (0.3, inferred; hydra's own factor is unpublished).
-    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred).
+    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred);
+        inf switches this limit off.
     adiabatic: False holds u fixed (isothermal relaxation of glasses and clumps).
     neighbour_skin: the pair list is built to 2h (1 + skin) and reused while the particles'
         motion stays inside the skin (0 rebuilds every step; results agree to round-off).
+
+    Choices the paper does not state (defaults: spf's original ones, which hydra's own are
+    believed to be):
+    neighbour_count: N_neigh of the h update, i included: ``support`` (particles within 2 h_i)
+        or ``interacting`` (pairs with W_ij > 0 under the run's symmetrisation).
+    density_estimate: ``symmetrised`` (rho_i = sum_j m_j W_ij, the paper's eq. 2 read with the
+        force symmetrisation) or ``gather`` (rho_i = sum_j m_j W(r_ij, h_i)).
+    viscosity_density: rhobar_ij in Pi_ij: ``arithmetic`` (rho_i + rho_j)/2 (Monaghan 1992),
+        ``geometric`` sqrt(rho_i rho_j) or ``harmonic`` 2 rho_i rho_j/(rho_i + rho_j).
+    tc92_group: with kernel ``cubic_spline_tc92``, -1 applies the Thomas & Couchman gradient to
+        every pair; a group tag g >= 0 (Particles.group) only to pairs with both particles in
+        group g, every other pair taking the plain M4 gradient.
+    equations: ``hydra`` (the pair kernel W_ij in the pressure terms, Thacker et al. 2000: no
+        grad-h terms) or ``grad_h`` (each particle's own kernel with its grad-h factor, the
+        form of modern codes such as SWIFT's minimal SPH; spf.hydro).
     """
 
     symmetrisation: str = "arithmetic"
@@ -43,10 +64,34 @@ class Hydro:
     adiabatic: bool = True
     split_viscosity: bool = False
     neighbour_skin: float = 0.1
+    neighbour_count: str = "support"
+    density_estimate: str = "symmetrised"
+    viscosity_density: str = "arithmetic"
+    tc92_group: int = -1
+    equations: str = "hydra"
 
     def __post_init__(self):
         symmetrisation_id(self.symmetrisation)
         kernel_id(self.kernel)
+        for name, valid in (("neighbour_count", NEIGHBOUR_COUNTS),
+                            ("density_estimate", DENSITY_ESTIMATES),
+                            ("viscosity_density", VISCOSITY_DENSITIES),
+                            ("equations", EQUATIONS)):
+            if getattr(self, name) not in valid:
+                raise ValueError(f"unknown Hydro.{name} {getattr(self, name)!r}; valid: "
+                                 f"{', '.join(valid)}")
+        if (isinstance(self.tc92_group, bool) or not isinstance(self.tc92_group, (int, np.integer))
+                or self.tc92_group < -1):
+            raise ValueError(f"Hydro.tc92_group must be -1 (every pair) or a group tag >= 0, "
+                             f"got {self.tc92_group!r}")
+        if self.tc92_group >= 0 and self.kernel != "cubic_spline_tc92":
+            raise ValueError(f"Hydro.tc92_group = {self.tc92_group} selects where the Thomas & "
+                             f"Couchman gradient applies; it needs kernel 'cubic_spline_tc92', "
+                             f"got {self.kernel!r}")
+        if self.equations == "grad_h" and self.tc92_group >= 0:
+            raise ValueError("Hydro.equations = 'grad_h' uses each particle's own kernel, which "
+                             "has no pair to restrict the Thomas & Couchman gradient to: use "
+                             "tc92_group = -1")
         if self.smoothing not in ("hydra", "exact"):
             raise ValueError(f"unknown smoothing {self.smoothing!r}; valid: hydra, exact")
         if not (int(self.n_sph) == self.n_sph and self.n_sph >= 2):
@@ -58,8 +103,13 @@ class Hydro:
             raise ValueError(f"Hydro.gamma must be > 1, got {self.gamma!r}")
         if not 0.0 <= self.neighbour_skin <= 1.0:
             raise ValueError(f"Hydro.neighbour_skin must be in [0, 1], got {self.neighbour_skin!r}")
-        if not 0.0 < self.courant <= 1.0:
-            raise ValueError(f"Hydro.courant must be in (0, 1], got {self.courant!r}")
+        # Above ~1 an explicit step outruns the signal across h and the run is expected to
+        # break down; such values are allowed for the stability stress tier, which shows it.
+        if not (0.0 < self.courant < float("inf")):
+            raise ValueError(f"Hydro.courant must be positive and finite, got {self.courant!r}")
+        if not self.energy_factor > 0.0:
+            raise ValueError(f"Hydro.energy_factor must be > 0 (inf switches the limit off), "
+                             f"got {self.energy_factor!r}")
 
 
 @dataclass(frozen=True)
@@ -158,3 +208,29 @@ class Samples:
 
     times: tuple
     name: str = "samples"
+
+
+@dataclass(frozen=True)
+class GroupNeighbourhood:
+    """Measurement: the other particles around a group, at the first step at or after each of
+    ``times``.
+
+    Each sample holds the group's centre of mass (minimum image in a periodic box) and its mean
+    velocity; the ids, positions and velocities relative to them of every particle of another
+    group within ``radius`` of the centre; and the number of (member, other) pairs in each
+    distance bin of ``bins`` (edges, ascending), the raw counts of a cross-correlation function
+    (Tittley et al. 2001 Fig. 6) that can be stacked over samples.
+    """
+
+    group: int
+    times: tuple
+    radius: float
+    bins: tuple
+    name: str = "neighbourhood"
+
+    def __post_init__(self):
+        if not self.radius > 0.0:
+            raise ValueError(f"GroupNeighbourhood.radius must be > 0, got {self.radius!r}")
+        if len(self.bins) < 2 or any(b <= a for a, b in zip(self.bins, self.bins[1:])):
+            raise ValueError("GroupNeighbourhood.bins must be at least two ascending edges, "
+                             f"got {self.bins!r}")

@@ -4,23 +4,30 @@ Three roles, called by the step loop only when a scene asked for them:
 - force terms (``add_forces``): add accelerations and du/dt, and give a time-step limit;
 - constraints (``constrain``): act on velocities after each kick (and on predicted velocities);
 - measurements (``record``/``result``): read the state after each step.
+A term that carries state between steps beyond ``spf.integrator.State`` (a pair list, records)
+has ``state_dict()``/``load_state_dict(d)`` (plain arrays and scalars), so that a checkpoint
+holds it and a resumed run continues bit for bit; state derived from the particles alone (group
+masks) is rebuilt by the constructor instead.
 """
 
 import numpy as np
 
 from . import physics
-from .density import (density_sum, exact_smoothing_lengths, hydra_update,
+from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .kernels import kernel_id
-from .neighbours import kernel_lengths, neighbour_list
+from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
+from .species import GasSubset
 from .symmetrisation import symmetrisation_id
 
 FORCE, CONSTRAINT, MEASUREMENT = "force", "constraint", "measurement"
 
 
 class HydroTerm:
-    """SPH density and forces (spf.physics.Hydro)."""
+    """SPH density and forces (spf.physics.Hydro) on the gas; collisionless particles (dark
+    matter) are left to gravity: their hydro acceleration and du/dt are zero, their density,
+    pressure and h untouched, and they do not limit the hydro time step (spf.species)."""
 
     role = FORCE
     name = "hydro"
@@ -30,107 +37,169 @@ class HydroTerm:
         self.symmetrisation = symmetrisation_id(spec.symmetrisation)
         self.kernel = kernel_id(spec.kernel)
         particles = state.particles
-        if np.any(particles.particle_type != 0):
-            raise NotImplementedError("the hydro term acts on gas only; this scene has "
-                                      "collisionless particles, which it does not yet support")
-        h = particles.smoothing_length
+        self.gas = GasSubset(particles)
+        if self.gas.n_gas == 0:
+            raise ValueError("the hydro term needs gas particles (particle_type 0); every "
+                             f"one of the {particles.n} particles is collisionless")
+        gas = self.gas
+        h = gas.take(particles.smoothing_length)
         if spec.smoothing == "exact" or np.any(h <= 0.0):
             # Start from the exact count solution whenever h is not given.
-            particles.smoothing_length = exact_smoothing_lengths(
-                particles.position, spec.n_sph, state.box, spec.h_min)
-            state.per_particle["n_neigh"] = np.full(particles.n, float(spec.n_sph))
+            gas.put(particles.smoothing_length, exact_smoothing_lengths(
+                gas.take(particles.position), spec.n_sph, state.box, spec.h_min))
+            state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         elif "n_neigh" not in state.per_particle:
-            state.per_particle["n_neigh"] = np.full(particles.n, float(spec.n_sph))
+            state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         self.first = True
-        self.pairs = None  # (offsets, index, build positions, build radii) of the pair list
+        self.pairs = None  # (offsets, index, build positions, build radii, build ids), of the gas
+        self.handed_order = None  # the gas's cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
-    def refresh(self, state):
-        self.pairs = None  # particles were re-sorted: the pair list's indices are stale
+    @property
+    def conserves_energy(self):
+        """Adiabatic SPH conserves K + U (Monaghan 1992 sec. 3); isothermal runs do not."""
+        return self.spec.adiabatic
 
-    def _pair_list(self, state):
-        """The pair list, rebuilt only when the Verlet skin no longer covers the motion: a pair
-        within 2 max(h_i, h_j) now was within max(R_i, R_j) at the build if every particle moved
-        less than d and 2 h_i + 2 d <= R_i for all i (R = 2 h (1 + skin) at the build)."""
-        p = state.particles
-        reach = 2.0 * p.smoothing_length
+    def refresh(self, state):
+        """Particles were re-sorted: permute the pair list if they were re-sorted by the order
+        this term's last build handed out (the integrator's reordering), else drop it."""
+        order, self.handed_order = self.handed_order, None
+        self.gas = GasSubset(state.particles)
+        if self.pairs is None:
+            return
+        offsets, index, built_at, radius, ids = self.pairs
+        if order is None or len(order) != len(ids) or not np.array_equal(
+                ids[order], self.gas.take(state.particles.ids)):
+            self.pairs = None
+            return
+        offsets, index = permute_pairs(offsets, index, order)
+        self.pairs = (offsets, index, built_at[order], radius[order], ids[order])
+
+    def state_dict(self):
+        pairs = None
         if self.pairs is not None:
-            offsets, index, built_at, radius = self.pairs
-            moved = p.position - built_at
-            if state.box.periodic:
-                moved -= state.box.lengths * np.round(moved / state.box.lengths)
-            d_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", moved, moved))))
-            if np.all(reach + 2.0 * d_max <= radius):
+            offsets, index, built_at, radius, ids = self.pairs
+            pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius,
+                     "ids": ids}
+        return {"first": self.first, "builds": self.builds, "pairs": pairs,
+                "handed_order": self.handed_order}
+
+    def load_state_dict(self, d):
+        self.first, self.builds = d["first"], d["builds"]
+        self.handed_order = d["handed_order"]
+        pairs = d["pairs"]
+        self.pairs = None if pairs is None else (pairs["offsets"], pairs["index"],
+                                                 pairs["built_at"], pairs["radius"], pairs["ids"])
+
+    def _pair_list(self, state, position, h):
+        """The gas's pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet
+        skin no longer covers the particles' relative motion (neighbours.skin_covers)."""
+        if self.pairs is not None:
+            offsets, index, built_at, radius, _ = self.pairs
+            if skin_covers(position, built_at, kernel_lengths(state.box), h, radius):
                 return offsets, index
-        radius = reach * (1.0 + self.spec.neighbour_skin)
-        offsets, index, _, order = neighbour_list(p.position, radius, state.box)
-        state.cell_order = order
-        self.pairs = (offsets, index, p.position.copy(), radius)
+        radius = 2.0 * h * (1.0 + self.spec.neighbour_skin)
+        offsets, index, _, order = neighbour_list(position, radius, state.box)
+        state.cell_order = self.gas.full_order(order)
+        self.handed_order = order
+        self.pairs = (offsets, index, position.copy(), radius,
+                      self.gas.take(state.particles.ids).copy())
         self.builds += 1
         return offsets, index
 
     def add_forces(self, state, velocity, internal_energy):
         spec = self.spec
         p = state.particles
+        gas = self.gas
+        position = gas.take(p.position)
         if not self.first:
             if spec.smoothing == "hydra":
-                p.smoothing_length = hydra_update(p.smoothing_length, state.per_particle["n_neigh"],
-                                                  spec.n_sph, spec.h_min)
+                gas.put(p.smoothing_length, hydra_update(
+                    gas.take(p.smoothing_length), gas.take(state.per_particle["n_neigh"]),
+                    spec.n_sph, spec.h_min))
             else:
-                p.smoothing_length = exact_smoothing_lengths(p.position, spec.n_sph, state.box,
-                                                             spec.h_min)
+                gas.put(p.smoothing_length, exact_smoothing_lengths(position, spec.n_sph,
+                                                                    state.box, spec.h_min))
         self.first = False
-        h = p.smoothing_length
-        offsets, index = self._pair_list(state)
+        h = gas.take(p.smoothing_length)
+        offsets, index = self._pair_list(state, position, h)
         lengths = kernel_lengths(state.box)
-        n_neigh = np.empty(p.n)  # N_neigh includes i itself
-        density_sum(p.position, p.mass, h, offsets, index, lengths,
-                    self.symmetrisation, self.kernel, p.density, n_neigh)
-        state.per_particle["n_neigh"] = n_neigh
+        n = gas.n_gas
+        mass = gas.take(p.mass)
+        group = gas.take(p.group)
+        velocity = gas.take(velocity)
+        internal_energy = gas.take(internal_energy)
+        density = gas.take(p.density)
+        n_neigh = np.empty(n)  # N_neigh includes i itself
+        density_dh = np.empty(n) if spec.equations == "grad_h" else None
+        density_sum(position, mass, h, offsets, index, lengths,
+                    self.symmetrisation, self.kernel, density, n_neigh,
+                    spec.neighbour_count, spec.density_estimate, density_dh)
+        factors = (grad_h_factors(h, density, density_dh) if density_dh is not None
+                   else None)
+        gas.put(p.density, density)
+        state.per_particle["n_neigh"] = gas.expand(n_neigh)
         gamma = spec.gamma
-        p.pressure = (gamma - 1.0) * p.density * internal_energy
+        pressure = (gamma - 1.0) * density * internal_energy
+        if gas.all_gas:
+            p.pressure = pressure
+        else:
+            gas.put(p.pressure, pressure)
         sound_speed = np.sqrt(gamma * (gamma - 1.0) * internal_energy)
         if spec.balsara:
-            divergence = np.empty(p.n)
-            curl = np.empty(p.n)
-            velocity_divergence_curl(p.position, velocity, p.mass, p.density, h, offsets, index,
+            divergence = np.empty(n)
+            curl = np.empty(n)
+            velocity_divergence_curl(position, velocity, mass, density, h, offsets, index,
                                      lengths, self.symmetrisation, self.kernel,
-                                     divergence, curl)
+                                     divergence, curl, group, spec.tc92_group)
             balsara = balsara_factor(divergence, curl, sound_speed, h)
         else:
-            balsara = np.ones(p.n)
-        acceleration = np.empty((p.n, 3))
-        dudt = np.empty(p.n)
-        signal_speed = np.empty(p.n)
-        viscous = np.empty((p.n, 3)) if spec.split_viscosity else np.empty((0, 3))
-        hydro_forces(p.position, velocity, p.mass, h, p.density, p.pressure, sound_speed,
+            balsara = None
+        acceleration = np.empty((n, 3))
+        dudt = np.empty(n)
+        signal_speed = np.empty(n)
+        viscous = np.empty((n, 3)) if spec.split_viscosity else np.empty((0, 3))
+        hydro_forces(position, velocity, mass, h, density, pressure, sound_speed,
                      balsara, offsets, index, lengths, self.symmetrisation,
                      self.kernel, spec.alpha, spec.beta, spec.eta2, acceleration, dudt,
-                     signal_speed, viscous, spec.split_viscosity)
-        state.acceleration += acceleration
+                     signal_speed, viscous, spec.split_viscosity, spec.viscosity_density,
+                     group, spec.tc92_group, factors)
+        gas.add(state.acceleration, acceleration)
         if spec.adiabatic:
-            state.dudt += dudt
-        state.per_particle["hydro_acceleration"] = acceleration
+            gas.add(state.dudt, dudt)
+        state.per_particle["hydro_acceleration"] = gas.expand(acceleration)
         if spec.split_viscosity:
-            state.per_particle["viscous_acceleration"] = viscous
-        state.per_particle["signal_speed"] = signal_speed
-        state.per_particle["hydro_dudt"] = dudt
+            state.per_particle["viscous_acceleration"] = gas.expand(viscous)
+        state.per_particle["signal_speed"] = gas.expand(signal_speed)
+        state.per_particle["hydro_dudt"] = gas.expand(dudt)
         state.neighbour_pairs = int(offsets[-1])
 
-    def timestep(self, state):
+    def timestep_limits(self, state):
+        """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,
+        energy_factor u_i/|du_i/dt|, each with the particle that sets it."""
         p = state.particles
-        signal_speed = state.per_particle["signal_speed"]
-        dt = self.spec.courant * float(np.min(p.smoothing_length / signal_speed))
+        gas = self.gas
+        rows = np.arange(p.n) if gas.rows is None else gas.rows  # gas index -> particle index
+        courant = gas.take(p.smoothing_length) / gas.take(state.per_particle["signal_speed"])
+        i = int(np.argmin(courant))
+        limits = {"courant": (self.spec.courant * float(courant[i]), int(rows[i]))}
         if self.spec.adiabatic:
-            dudt = state.per_particle["hydro_dudt"]
-            falling = dudt < 0.0
-            if falling.any():
-                dt_u = self.spec.energy_factor * np.min(p.internal_energy[falling] / -dudt[falling])
-                dt = min(dt, float(dt_u))
-        return dt
+            dudt = gas.take(state.per_particle["hydro_dudt"])
+            falling = np.flatnonzero(dudt < 0.0)
+            if falling.size:
+                ratio = gas.take(p.internal_energy)[falling] / -dudt[falling]
+                k = int(np.argmin(ratio))
+                limits["energy"] = (self.spec.energy_factor * float(ratio[k]),
+                                    int(rows[falling[k]]))
+        return limits
+
+    def timestep(self, state):
+        return min(dt for dt, _ in self.timestep_limits(state).values())
 
     def length_scale(self, state):
-        return state.particles.smoothing_length
+        """h on the gas; infinite on collisionless particles, whose acceleration limit is
+        gravity's (its softening)."""
+        return self.gas.expand(self.gas.take(state.particles.smoothing_length), fill=np.inf)
 
 
 class GravityTerm:
@@ -272,6 +341,13 @@ class GroupForceMeasurement:
     def result(self):
         return {"time": np.array(self.time), "force": np.array(self.force).reshape(-1, 3)}
 
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "force": np.array(self.force, dtype=np.float64).reshape(-1, 3)}
+
+    def load_state_dict(self, d):
+        self.time, self.force = [float(t) for t in d["time"]], list(d["force"])
+
 
 class ConservationMeasurement:
     """Total momentum (with the constraint impulse), kinetic and thermal energy, each step."""
@@ -293,6 +369,12 @@ class ConservationMeasurement:
         a = np.array(self.rows).reshape(-1, 9)
         return {"time": a[:, 0], "momentum": a[:, 1:4], "constraint_impulse": a[:, 4:7],
                 "kinetic": a[:, 7], "thermal": a[:, 8]}
+
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
 
 
 class TrackMeasurement:
@@ -317,6 +399,14 @@ class TrackMeasurement:
 
     def result(self):
         return {"time": np.array(self.time), **{k: np.array(v) for k, v in self.rows.items()}}
+
+    def state_dict(self):
+        return {"time": np.array(self.time, dtype=np.float64),
+                "rows": {k: np.array(v) for k, v in self.rows.items()}}
+
+    def load_state_dict(self, d):
+        self.time = [float(t) for t in d["time"]]
+        self.rows = {k: list(v) for k, v in d["rows"].items()}
 
 
 class GroupMotionMeasurement:
@@ -363,6 +453,12 @@ class GroupMotionMeasurement:
         return {"time": a[:, 0], "centre": a[:, 1:4], "velocity": a[:, 4:7],
                 "half_mass_radius": a[:, 7], "rms_radius": a[:, 8]}
 
+    def state_dict(self):
+        return {"rows": np.array(self.rows, dtype=np.float64).reshape(-1, 9)}
+
+    def load_state_dict(self, d):
+        self.rows = [tuple(row) for row in d["rows"]]
+
 
 class SamplesMeasurement:
     """Copies of the whole particle state at (the first step at or after) requested times."""
@@ -382,6 +478,99 @@ class SamplesMeasurement:
     def result(self):
         return self.samples
 
+    def state_dict(self):
+        return {"times": np.array(self.times, dtype=np.float64),
+                "samples": [{"time": t, "particles": particles} for t, particles in self.samples]}
+
+    def load_state_dict(self, d):
+        self.times = [float(t) for t in d["times"]]
+        self.samples = [(s["time"], s["particles"]) for s in d["samples"]]
+
+
+def minimum_image_centre(position, mass, lengths, periodic):
+    """Centre of mass of a compact group; in a periodic box taken about its heaviest member by
+    the minimum image (twice, so a group straddling a face is found whole), then wrapped."""
+    if not periodic:
+        return (mass[:, None] * position).sum(axis=0) / mass.sum()
+    anchor = position[np.argmax(mass)]
+    centre = anchor
+    for _ in range(2):
+        d = position - centre
+        d -= lengths * np.round(d / lengths)
+        centre = centre + (mass[:, None] * d).sum(axis=0) / mass.sum()
+    return centre % lengths
+
+
+class GroupNeighbourhoodMeasurement:
+    """The particles near a group, and the pair-distance histogram, at requested times
+    (spf.physics.GroupNeighbourhood). O(N) per sample plus members x nearby pairs."""
+
+    role = MEASUREMENT
+
+    def __init__(self, spec, state):
+        self.spec = spec
+        self.name = spec.name
+        self.times = sorted(float(t) for t in spec.times)
+        self.bins = np.asarray(spec.bins, dtype=np.float64)
+        self.rows = []
+
+    def record(self, state):
+        if not self.times or state.time < self.times[0]:
+            return
+        while self.times and state.time >= self.times[0]:
+            self.times.pop(0)
+        p = state.particles
+        periodic = state.box.periodic
+        lengths = state.box.lengths if periodic else None
+        members = p.group == self.spec.group
+        x = p.position[members]
+        m = p.mass[members]
+        centre = minimum_image_centre(x, m, lengths, periodic)
+        velocity = (m[:, None] * p.velocity[members]).sum(axis=0) / m.sum()
+        others = np.flatnonzero(~members)
+        d = p.position[others] - centre
+        if periodic:
+            d -= lengths * np.round(d / lengths)
+        r = np.sqrt(np.einsum("ij,ij->i", d, d))
+        near = r < self.spec.radius
+        # pairs: only others within the outer bin edge of some member can count
+        xm = x - centre
+        if periodic:
+            xm -= lengths * np.round(xm / lengths)
+        reach = self.bins[-1] + float(np.sqrt(np.max(np.einsum("ij,ij->i", xm, xm))))
+        candidates = d[r < reach]
+        pair = candidates[None, :, :] - xm[:, None, :]
+        if periodic:
+            pair -= lengths * np.round(pair / lengths)
+        counts, _ = np.histogram(np.sqrt(np.einsum("ijk,ijk->ij", pair, pair)), self.bins)
+        self.rows.append((state.time, centre, velocity, p.ids[others[near]], d[near],
+                          p.velocity[others[near]] - velocity, counts, int(members.sum()),
+                          int(others.size)))
+
+    def result(self):
+        """Arrays over samples: time, centre, velocity (S, 3), pair_counts (S, bins - 1),
+        n_members, n_others; and the neighbours of sample k at offsets[k]:offsets[k + 1] of
+        ids, position and relative_velocity (relative to the centre and its velocity)."""
+        sizes = [len(row[3]) for row in self.rows]
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+
+        def stack(k, width):
+            parts = [row[k] for row in self.rows]
+            return np.concatenate(parts).reshape(-1, width) if parts else np.zeros((0, width))
+
+        return {"time": np.array([row[0] for row in self.rows]),
+                "centre": np.array([row[1] for row in self.rows]).reshape(-1, 3),
+                "velocity": np.array([row[2] for row in self.rows]).reshape(-1, 3),
+                "offsets": offsets,
+                "ids": (np.concatenate([row[3] for row in self.rows]) if self.rows
+                        else np.zeros(0, np.int64)),
+                "position": stack(4, 3), "relative_velocity": stack(5, 3),
+                "pair_counts": np.array([row[6] for row in self.rows]).reshape(
+                    -1, len(self.bins) - 1),
+                "bins": self.bins,
+                "n_members": np.array([row[7] for row in self.rows], dtype=np.int64),
+                "n_others": np.array([row[8] for row in self.rows], dtype=np.int64)}
+
 
 TERMS = {
     physics.Hydro: HydroTerm,
@@ -394,6 +583,7 @@ TERMS = {
     physics.Track: TrackMeasurement,
     physics.GroupMotion: GroupMotionMeasurement,
     physics.Samples: SamplesMeasurement,
+    physics.GroupNeighbourhood: GroupNeighbourhoodMeasurement,
 }
 
 

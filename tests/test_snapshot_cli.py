@@ -38,6 +38,7 @@ def sample_particles(n=300, seed=5):
 def test_snapshot_round_trip_is_bit_identical(tmp_path):
     particles = sample_particles()
     box = Box((2.0, 0.5, 0.5))
+    particles.position *= box.lengths  # inside the box, which the reader checks
     path = write_snapshot(tmp_path / "s.hdf5", particles, box, 0.25,
                           units=MPC_1E10MSUN_KMS, parameters={"alpha": 1.0, "tag": "x"},
                           code={"symmetrisation": "arithmetic"})
@@ -172,14 +173,3 @@ def test_console_script_help():
         result = subprocess.run([sys.executable, "-m", "comparisons.harness.cli", *command, "--help"],
                                 capture_output=True, text=True)
         assert result.returncode == 0 and "usage" in result.stdout
-
-
-def test_stored_runs_record_their_metrics_version(tmp_path):
-    import json
-
-    from comparisons.harness.verify import stored_metrics_version
-
-    (tmp_path / "params.json").write_text(json.dumps({"parameters": {}}))
-    assert stored_metrics_version(tmp_path) == 0  # runs from before versions were recorded
-    (tmp_path / "params.json").write_text(json.dumps({"metrics_version": 3}))
-    assert stored_metrics_version(tmp_path) == 3

@@ -18,56 +18,154 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spf.density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS, SMOOTHING_MODES
+from spf.hydro import VISCOSITY_DENSITIES
+from spf.gravity import GRAVITY_METHODS
+from spf.gravity.softening import SOFTENING_KERNELS
+from spf.integrator import ACCELERATION_FACTOR
+from spf.kernels import KERNELS
 from spf.particles import Box, Particles
-from spf.physics import ConstantVelocity, GroupForce, GroupMotion, Gravity, Hydro, Samples
-from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, internal_energy_from_temperature)
+from reference.tittley2001 import DENSITY_CONTRAST as PAPER_DENSITY_CONTRAST
+from spf.physics import (ConstantVelocity, GroupForce, GroupMotion, GroupNeighbourhood, Gravity,
+                         Hydro)
+from spf.symmetrisation import SYMMETRISATIONS
+from spf.units import (ATOMIC_MASS_UNIT_G, BOLTZMANN_CGS, SOLAR_MASS_G,
+                       internal_energy_from_temperature)
 
+from ..common.cost import Cost, courant_steps, periodic_fit_problem, smoothing_length
+from ..common.parameters import parameter
 from ..scenes.clump_relax import GYR, KPC, UNITS, relaxed_clump
 from ..scenes.clump_relax import repulsion as clump_repulsion
-from ..scenes.glass import cached_glass
+from ..scenes.glass import Params as GlassParams
+from ..scenes.glass import cached_glass, glass_problems
 
 MEDIUM, CLUMP = 0, 1
+PERIODIC_METHODS = tuple(name for name, method in GRAVITY_METHODS.items() if method.periodic)
+# The relaxed clump's half-mass radius (clump_relax, seed 0): its smoothing lengths sit at
+# h_min, or near this when h_min is 0.
+RELAXED_CLUMP_RADIUS_KPC = 5.0
+DENSITY_CONTRAST = PAPER_DENSITY_CONTRAST.value  # sec. 4, set 1: clump / medium density
+CLUMP_PREPARATIONS = ("relaxed", "contrast100")
+REALISATION_SEEDS = (0, 1, 2)  # glass and clump seeds: three realisations of each model (the
+# first is the default model's, the others are extra realisations judged across cases)
+CORRELATION_BINS_KPC = tuple(np.linspace(2.0, 400.0, 100))  # Fig. 6's range; 4 kpc bins
+NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 kpc and the
+# residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
+# The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
+# new Hydro option into the drag suite is a DragParams field plus its name here.
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta",
+                  "neighbour_count", "density_estimate", "viscosity_density", "courant",
+                  "energy_factor")
+TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
 
 
 @dataclass(frozen=True)
 class DragParams:
-    temperature_k: float = 1e7
-    velocity_kms: float = 484.0  # Mach 1 in 1e7 K gas
-    hot_density_gcc: float = 2e-28
-    n_hot: int = 13000
-    number_density_factor: int = 1  # set 2
-    mass_density_factor: int = 1  # set 3
-    box_mpc: float = 2.0
-    n_clump: int = 100
-    clump_mass_msun: float = 2e11
-    clump_temperature_k: float = 1e4
-    mu: float = 0.59
-    gamma: float = 5.0 / 3.0
-    softening_kpc: float = 72.0
-    softening_kernel: str = "spline"
-    gravity_method: str = "p3m"
-    h_min_kpc: float = 36.0
-    n_sph: int = 52
-    symmetrisation: str = "arithmetic"
-    kernel: str = "cubic_spline_tc92"  # as the clump (see clump_relax)
-    alpha: float = 1.0
-    beta: float = 2.0
-    smoothing: str = "hydra"
-    glass_seed: int = 0
-    clump_seed: int = 0
-    start_fraction: float = 0.1  # clump centre at x = start_fraction * L
-    clear_radius_kpc: float = 36.0
-    clump_repulsion_kpc: float = 0.0  # set 6: > 0 spreads the clump (clump_relax.repulsion)
-    travel_mpc: float = 1.2  # run until the clump has moved this far (at the initial speed)
-    output_times: tuple = ()
-    # Remoras (sec. 5.2.1; the paper gives no criterion): hot particles within remora_radius_hij
-    # h_ij of the clump centre moving within remora_speed_fraction of the clump's speed relative
-    # to it, at each of remora_samples samples spread over the last remora_dwell_fraction of
-    # the run.
-    remora_radius_hij: float = 3.0  # the paper's shell sits just beyond 2 h_ij (sec. 5.2.1)
-    remora_speed_fraction: float = 0.25  # co-moving: within a quarter of the clump's speed
-    remora_dwell_fraction: float = 0.2  # captured throughout the last 20 % of the run
-    remora_samples: int = 5
+    temperature_k: float = parameter(1e7, "temperature of the hot medium", units="K", above=0.0)
+    # Mach 1 in 1e7 K gas
+    velocity_kms: float = parameter(484.0, "clump velocity (initial, for a decelerating clump)",
+                                    units="km/s", above=0.0)
+    hot_density_gcc: float = parameter(2e-28, "density of the hot medium", units="g/cm^3",
+                                       above=0.0)
+    n_hot: int = parameter(13000, "hot particles (before the factors of sets 2 and 3)",
+                           units="particles", minimum=1)
+    # set 2
+    number_density_factor: int = parameter(1, "hot and clump particle numbers x this at fixed "
+                                           "mass densities (set 2)", minimum=1)
+    # set 3
+    mass_density_factor: int = parameter(1, "hot particle number and density x this at fixed "
+                                         "particle mass (set 3)", minimum=1)
+    box_mpc: float = parameter(2.0, "side of the periodic box", units="Mpc", above=0.0)
+    n_clump: int = parameter(100, "clump particles", units="particles", minimum=2)
+    clump_mass_msun: float = parameter(2e11, "clump mass", units="Msun", above=0.0)
+    clump_temperature_k: float = parameter(1e4, "clump temperature", units="K", above=0.0)
+    mu: float = parameter(0.59, "mean molecular weight", units="m_u", above=0.0)
+    gamma: float = parameter(5.0 / 3.0, "adiabatic index", above=1.0)
+    softening_kpc: float = parameter(72.0, "gravitational softening length (Plummer-equivalent)",
+                                     units="kpc", above=0.0)
+    softening_kernel: str = parameter("spline", "softening law", choices=SOFTENING_KERNELS)
+    gravity_method: str = parameter("p3m", "periodic gravity solver", choices=PERIODIC_METHODS)
+    h_min_kpc: float = parameter(36.0, "smallest smoothing length", units="kpc", minimum=0.0)
+    n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
+                           units="particles", minimum=2)
+    symmetrisation: str = parameter("arithmetic", "force symmetrisation of the SPH pair terms",
+                                    choices=SYMMETRISATIONS)
+    # as the clump (see clump_relax)
+    kernel: str = parameter("cubic_spline_tc92", "SPH kernel", choices=KERNELS)
+    alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
+    beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
+    smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    # The engine's choices the paper does not state (spf.physics.Hydro; docs/design.md), at
+    # spf's original settings; the ablation tier varies them
+    neighbour_count: str = parameter("support", "N_neigh of the h update: particles within 2 h_i "
+                                     "(support) or pairs with W_ij > 0 (interacting)",
+                                     choices=NEIGHBOUR_COUNTS)
+    density_estimate: str = parameter("symmetrised", "SPH density: the symmetrised pair kernel "
+                                      "or the gather sum with the particle's own h",
+                                      choices=DENSITY_ESTIMATES)
+    viscosity_density: str = parameter("arithmetic", "the mean density in the viscosity Pi_ij",
+                                       choices=VISCOSITY_DENSITIES)
+    tc92_pairs: str = parameter("all", "where the kernel's Thomas & Couchman gradient applies: "
+                                "every pair, pairs within the clump, or none (plain M4; the "
+                                "clump is still relaxed with it)", choices=TC92_PAIRS)
+    # step controls (comparisons.common.engine_options); acceleration_factor reaches the
+    # integrator through the runner's step_options
+    courant: float = parameter(Hydro.courant, "Courant factor: dt <= courant h_i / v_sig,i",
+                               above=0.0)
+    energy_factor: float = parameter(Hydro.energy_factor, "energy limit: dt <= energy_factor "
+                                     "u_i / |du_i/dt| where u falls", above=0.0)
+    acceleration_factor: float = parameter(ACCELERATION_FACTOR, "acceleration limit: dt <= "
+                                           "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
+    glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
+    clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
+    # clump centre at x = start_fraction * L
+    start_fraction: float = parameter(0.1, "clump start, as a fraction of the box along x",
+                                      above=0.0, below=1.0)
+    clear_radius_kpc: float = parameter(36.0, "hot particles within this of the clump centre "
+                                        "are removed", units="kpc", minimum=0.0)
+    # set 6: > 0 spreads the clump (clump_relax.repulsion)
+    clump_repulsion_kpc: float = parameter(0.0, "range of set 6's repulsion in the clump (0: "
+                                           "none)", units="kpc", minimum=0.0)
+    # run until the clump has moved this far (at the initial speed)
+    travel_mpc: float = parameter(1.2, "distance the clump travels (at its initial speed)",
+                                  units="Mpc", above=0.0)
+    output_times: tuple = parameter((), "extra snapshot times", units="Mpc/(km/s)", minimum=0.0)
+    # The clump (sec. 4): "relaxed" is the paper's recipe as spf reads it (100 particles at random
+    # inside 72 kpc, relaxed in isolation under gravity and pressure: clump_relax), which ends as
+    # a ~5 kpc clump whose SPH density (438 rho_hot) is set by h_min, not by the paper's stated
+    # contrast; "contrast100" keeps the contrast the paper states (see contrast100_clump).
+    clump_preparation: str = parameter("relaxed", "how the clump is made: relaxed in isolation, "
+                                       "or a uniform sphere at the paper's density contrast "
+                                       "of 100", choices=CLUMP_PREPARATIONS)
+    # Remoras (sec. 5.2.1; the paper gives no numeric criterion; comparisons.drag.remoras). These
+    # defaults were fixed from the paper's words before any count was made, and are not tuned:
+    # residence radius, in h_ij = (h_hot + h_clump)/2 (sec. 5.2.1's definition): the remoras
+    # "form a narrow shell about the clump at ... 2h_ij" and "oscillate outside the radius of
+    # twice the averaged smoothing radius", bouncing between 2 h_ij and 2 h_hot; with the
+    # paper's h_hot/h_clump = 2.7, 2 h_hot = 2.9 h_ij, so 3 h_ij holds the whole bounce and no more
+    remora_radius_hij: float = parameter(3.0, "remora: stays within this of the clump centre "
+                                         "throughout the window", units="h_ij", above=0.0)
+    # time-averaged co-motion: over the window the particle moved less than half as far relative
+    # to the clump as the clump moved through the medium. Remoras "move with the clump", are
+    # brought "to rest relative to the moving clump" (ratio ~0), while the flow passes at the
+    # clump's speed (ratio ~1); the paper gives no threshold, so the midpoint between the two
+    remora_comoving_fraction: float = parameter(0.5, "remora: displacement relative to the "
+                                                "clump below this fraction of the clump's "
+                                                "travel over the window", above=0.0)
+    # the window is the last stretch of the run in which the clump moved this many residence
+    # diameters (2 x remora_radius_hij h_ij): the shortest in which a particle carried past at
+    # the clump's speed cannot stay within the residence radius throughout, so particles
+    # accreted late in the run ("as particles are accreted", sec. 5.2.1) still count
+    remora_window_diameters: float = parameter(1.0, "remora window: the clump's last travel of "
+                                               "this many residence diameters",
+                                               units="diameters", above=0.0)
+    # the instantaneous count (info only): inside the residence radius and moving within 25 %
+    # of the clump's speed relative to it at the last sample
+    remora_instant_speed_fraction: float = parameter(0.25, "instantaneous count: moving within "
+                                                     "this fraction of the clump's speed "
+                                                     "relative to it", above=0.0)
+    neighbourhood_samples: int = parameter(100, "samples of the clump's surroundings, evenly "
+                                           "over the run", units="samples", minimum=2)
 
     @property
     def t_end(self):
@@ -109,7 +207,7 @@ def initial_conditions(p):
     density = p.hot_density_gcc * p.mass_density_factor / UNITS.density_g_cm3
     hot_mass = density * length ** 3 / n_hot
     u_hot = internal_energy_from_temperature(p.temperature_k, p.mu, p.gamma) / UNITS.velocity_cm_s ** 2
-    clump, _ = relaxed_clump(**clump_overrides(p))
+    clump = clump_state(p)
     centre = np.array([p.start_fraction * length, 0.5 * length, 0.5 * length])
     d = position - centre
     keep = np.einsum("ij,ij->i", d, d) >= (p.clear_radius_kpc * KPC) ** 2
@@ -129,10 +227,63 @@ def initial_conditions(p):
     return particles, Box((length,) * 3), UNITS
 
 
+def contrast100_radius_mpc(p):
+    """Radius [Mpc] of the sphere whose mean density is DENSITY_CONTRAST x rho_hot for the
+    clump's mass: R = (3 M / (4 pi 100 rho_hot))^(1/3) = 54.5 kpc for the paper's clump (the
+    base rho_hot: set 3 changes the medium only, "nothing was changed for the clump")."""
+    mass_g = p.clump_mass_msun * SOLAR_MASS_G
+    radius_cm = (3.0 * mass_g / (4.0 * np.pi * DENSITY_CONTRAST * p.hot_density_gcc)) ** (1 / 3)
+    return radius_cm / UNITS.length_cm
+
+
+def contrast100_clump(p):
+    """The clump at the paper's density contrast (sec. 4: the media "are 1/100 as dense as the
+    cold clumps"): a uniform sphere of radius contrast100_radius_mpc, the n_clump particles of
+    the relaxed glass nearest a point (so the sphere starts relaxed, without particle noise),
+    at rest at the clump temperature, centred on its centre of mass.
+
+    Why not relaxed in isolation: at 1e4 K the clump's thermal energy is ~1 % of its softened
+    gravitational energy, so no equilibrium of this size exists under the paper's forces, and
+    any relaxation with them collapses it (clump_relax: to ~5 kpc). Holding it up with a
+    repulsion is set 6's experiment (clump_repulsion_kpc) and changes the very dynamics the
+    option is to isolate. So it starts at contrast 100 and evolves freely under gravity and
+    pressure in the run; every run records its radius and density at the start and the end."""
+    n = p.n_clump * p.number_density_factor
+    # the medium's own glass (cached for the run anyway), if it holds the sphere 40 times over
+    glass, _ = cached_glass(n_particles=max(hot_particle_count(p), 40 * n), seed=p.clump_seed)
+    d = glass.position - 0.5
+    d -= np.round(d)
+    r = np.sqrt(np.einsum("ij,ij->i", d, d))
+    order = np.argsort(r)
+    # the sphere's edge midway between the n-th and the (n+1)-th particle
+    scale = contrast100_radius_mpc(p) / (0.5 * (r[order[n - 1]] + r[order[n]]))
+    position = d[order[:n]] * scale
+    position -= position.mean(axis=0)
+    mass = np.full(n, p.clump_mass_msun * SOLAR_MASS_G / UNITS.mass_g / n)
+    u = internal_energy_from_temperature(p.clump_temperature_k, p.mu, p.gamma) \
+        / UNITS.velocity_cm_s ** 2
+    return Particles(position, np.zeros((n, 3)), mass, np.full(n, u),
+                     smoothing_length=np.full(n, p.h_min_kpc * KPC))
+
+
+def clump_state(p):
+    """The clump of ``p.clump_preparation``, centred on the origin and at rest."""
+    if p.clump_preparation == "contrast100":
+        return contrast100_clump(p)
+    clump, _ = relaxed_clump(**clump_overrides(p))
+    return clump
+
+
 def hydro(p, split_viscosity=False):
-    return Hydro(symmetrisation=p.symmetrisation, kernel=p.kernel, n_sph=p.n_sph,
-                 smoothing=p.smoothing, h_min=p.h_min_kpc * KPC, alpha=p.alpha, beta=p.beta,
-                 gamma=p.gamma, split_viscosity=split_viscosity)
+    """spf.physics.Hydro with the run's ENGINE_OPTIONS and the drag suite's fixed settings;
+    ``tc92_pairs`` picks the kernel's gradient pair by pair (spf.physics.Hydro.tc92_group)."""
+    options = {name: getattr(p, name) for name in ENGINE_OPTIONS}
+    if p.tc92_pairs == "none":
+        options["kernel"] = "cubic_spline"
+    elif p.tc92_pairs == "clump":
+        options["tc92_group"] = CLUMP
+    return Hydro(**options, h_min=p.h_min_kpc * KPC, gamma=p.gamma,
+                 split_viscosity=split_viscosity)
 
 
 def grazer_ids(p, count):
@@ -171,14 +322,13 @@ def case_is_judged(overrides):
             and int(overrides.get("clump_seed", 0)) == 0)
 
 
-def sample_times(p):
-    """Times of the remora samples: evenly over the last remora_dwell_fraction of the run."""
-    start = (1.0 - p.remora_dwell_fraction) * p.t_end
-    return tuple(np.linspace(start, p.t_end, p.remora_samples))
-
-
-def samples(p):
-    return Samples(sample_times(p), name="samples")
+def neighbourhood(p):
+    """The clump's surroundings at neighbourhood_samples times evenly over the run (remoras and
+    the stacked correlation function, comparisons.drag.remoras)."""
+    times = tuple(float(t) for t in np.linspace(p.t_end / p.neighbourhood_samples, p.t_end,
+                                                p.neighbourhood_samples))
+    return GroupNeighbourhood(CLUMP, times, NEIGHBOURHOOD_RADIUS_MPC,
+                              tuple(b * KPC for b in CORRELATION_BINS_KPC), name="neighbourhood")
 
 
 def constraint(p):
@@ -187,6 +337,35 @@ def constraint(p):
 
 def force_to_dyne(force_code):
     return force_code * UNITS.force_dyne
+
+
+def parameter_problems(p):
+    """The hot glass must be makeable, and N_SPH neighbours must fit in the periodic box."""
+    n_hot = hot_particle_count(p)
+    lines = glass_problems(n_hot, GlassParams.n_sph)  # the glass is made at its own N_SPH
+    if p.tc92_pairs != "all" and p.kernel != "cubic_spline_tc92":
+        lines.append(f"tc92_pairs = {p.tc92_pairs!r} chooses where the kernel's Thomas & "
+                     f"Couchman gradient applies; kernel {p.kernel!r} has none (valid with "
+                     "kernel 'cubic_spline_tc92')")
+    fit = periodic_fit_problem((p.box_mpc,) * 3, n_hot / p.box_mpc ** 3, p.n_sph)
+    return lines + ([f"the hot medium of {n_hot} particles: {fit}"] if fit else [])
+
+
+def cost(p):
+    """Particles: hot and clump. Steps: Courant at the clump, whose particles keep h = h_min,
+    with v_sig = c_hot + c_clump + 3 V (the approach term), over t_end = travel / V (measured
+    555 steps at the default, estimated 447; the paper's full tier took 400-1,600)."""
+    c_hot = sound_speed_kms(p.temperature_k, p.mu, p.gamma)
+    c_clump = sound_speed_kms(p.clump_temperature_k, p.mu, p.gamma)
+    h_clump = max(p.h_min_kpc, RELAXED_CLUMP_RADIUS_KPC) * KPC
+    h_hot = smoothing_length(hot_particle_count(p) / p.box_mpc ** 3, p.n_sph)
+    steps = max(courant_steps(p.t_end, h_clump, c_hot + c_clump + 3.0 * p.velocity_kms),
+                courant_steps(p.t_end, h_hot, 2.0 * c_hot + 3.0 * p.velocity_kms))
+    return Cost(hot_particle_count(p) + p.n_clump * p.number_density_factor, steps)
+
+
+def box(p):
+    return Box((p.box_mpc,) * 3)
 
 
 __all__ = ["DragParams", "initial_conditions", "hydro", "gravity", "measurements",

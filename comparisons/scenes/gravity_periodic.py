@@ -26,6 +26,8 @@ from spf.physics import Gravity
 from spf.units import DIMENSIONLESS
 
 from ..common import checks
+from ..common.cost import Cost
+from ..common.parameters import parameter
 from .gravity_forces import PLUMMER_SCALE, relative_errors, sphere, stamp
 
 NAME = "gravity_periodic"
@@ -56,13 +58,18 @@ def p3m_defaults():
 
 @dataclass(frozen=True)
 class Params:
-    distribution: str = "random"  # random | clustered
-    n_particles: int = 1000
-    seed: int = 3
-    mesh_ladder: tuple = ()  # n_mesh values to report (split radius held at its default)
-    split_ladder: tuple = ()  # split_cells values to report (mesh held at its default)
-    t_end: float = 0.0  # a force comparison: no time integration
-    output_times: tuple = ()
+    distribution: str = parameter("random", "particle distribution", choices=DISTRIBUTIONS)
+    n_particles: int = parameter(1000, "particles", units="particles", minimum=2)
+    seed: int = parameter(3, "random seed of the positions", minimum=0)
+    # the P3M mesh needs at least 8 cells per side (spf.gravity.periodic)
+    mesh_ladder: tuple = parameter((), "n_mesh values to report (split radius held at its "
+                                   "default)", units="cells per side", minimum=8)
+    split_ladder: tuple = parameter((), "split_cells values to report (mesh held at its "
+                                    "default)", units="mesh cells", above=0.0)
+    t_end: float = parameter(0.0, "end time: a force comparison has no time integration",
+                             units="code time", minimum=0.0, maximum=0.0)
+    output_times: tuple = parameter((), "extra snapshot times (none: no time integration)",
+                                    units="code time", minimum=0.0, maximum=0.0)
 
     def __post_init__(self):
         if self.distribution not in DISTRIBUTIONS:
@@ -72,15 +79,42 @@ class Params:
             raise ValueError(f"n_particles must be >= {2 * CLUMPS}, got {self.n_particles!r}")
 
 
-DISCUSSION = """
-P3M splits each pair force at the Gaussian scale r_s: the exact erfc pair sum out to r_cut = 6 r_s
-and a TSC mesh for the rest. Its error lives where the mesh carries a part of the force that it
-cannot resolve, near r ~ r_s, and in the erfc tail dropped at r_cut. So the error falls as r_s
-grows in mesh cells (the split ladder), while at a fixed r_s/H the mesh size changes the error
-little (the mesh ladder): n_mesh at fixed r_s/H moves the split and the cutoff with it, trading
-mesh work against pair work rather than accuracy. Clustered particles have a smaller relative
-error than random ones because more of their force comes from close pairs, which are exact.
-"""
+def discussion(summaries, rows):
+    """Report prose, every number taken from the rows."""
+    from ..harness.claims import select
+
+    judged = [r for r in rows if r["kind"] != "info" and "rms" in r["check"]]
+    if not judged:
+        return ""
+    by_case = {r["case"]: r["measured"] for r in judged}
+    text = ("P3M splits each pair force at the Gaussian scale r_s: the exact erfc pair sum out "
+            "to r_cut and a TSC mesh for the rest. Its error lives where the mesh carries a part "
+            "of the force it cannot resolve, near r ~ r_s, and in the erfc tail dropped at "
+            "r_cut. At the defaults the rms relative error against the Ewald sum is "
+            + ", ".join(f"{v:.1e} ({c})" for c, v in by_case.items()) + ".")
+    split = [r for r in rows if r["check"].startswith("r_s = ") and "rms" in r["check"]]
+    if split:
+        first, last = split[0], split[-1]
+        text += (f" Along the split ladder it goes from {first['measured']:.1e} "
+                 f"({first['check'].split(':')[0]}) to {last['measured']:.1e} "
+                 f"({last['check'].split(':')[0]}) in {first['case']}.")
+    return text
+
+
+def claims(summaries, rows):
+    from ..harness.claims import VERIFICATION, figure_of, from_rows
+
+    judged = [r for r in rows if r["kind"] != "info"]
+    if not judged:
+        return []
+    rms = max(r["measured"] for r in judged if "rms" in r["check"])
+    figure, caption = figure_of(summaries, summaries[0]["case"])
+    return [from_rows(VERIFICATION, "Gravity: periodic P3M forces against the Ewald sum", judged,
+                      NAME, reference=f"rms <= {PERIODIC_RMS_TOLERANCE:g}, 99th percentile <= "
+                                      f"{PERIODIC_P99_TOLERANCE:g} (issue 4)",
+                      measured=f"rms {rms:.1e} (worst distribution)", figure=figure,
+                      caption=caption)]
+
 
 
 LADDERS = {"mesh_ladder": (32, 64, 128), "split_ladder": (1.0, 1.25, 1.5, 2.0)}
@@ -109,7 +143,16 @@ def initial_conditions(p):
     n = len(position)
     particles = Particles(position, np.zeros((n, 3)), np.full(n, 1.0 / n), np.zeros(n),
                           particle_type=np.full(n, PARTICLE_TYPE_COLLISIONLESS))
-    return particles, Box((BOX, BOX, BOX)), DIMENSIONLESS
+    return particles, box(p), DIMENSIONLESS
+
+
+def cost(p):
+    """One P3M force evaluation (no step) and the Ewald reference, ~N^2 pairs."""
+    return Cost(p.n_particles, 0, pairs_per_step=2.0 * p.n_particles ** 2)
+
+
+def box(p):
+    return Box((BOX, BOX, BOX))
 
 
 def physics(p):
