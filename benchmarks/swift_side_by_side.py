@@ -14,7 +14,7 @@ errors, the ratios spf / SWIFT, and the load average (as ``uptime`` prints it) b
 each run with the machine's core count. The machine may be shared: the minimum over the repeats
 is the reported time, and the load beside it says how much to trust it.
 
-SWIFT settings that make its time step equal to spf's (tests/data/peers/README.md): the
+SWIFT settings that make its time step equal to spf's (reference/peers/README.md): the
 Courant condition dt = 2 CFL gamma_K h_SWIFT / v_sig with CFL = 0.075 equals spf's
 0.3 (2 h_spf) / v_sig, since gamma_K h_SWIFT is the kernel support 2 h_spf; otherwise each code
 keeps its own scheme (SWIFT minimal: 48 neighbours, eta = 1.2348, Monaghan viscosity alpha 0.8,
@@ -50,7 +50,7 @@ from spf.particles import Particles  # noqa: E402
 # problem -> (scene, resolution); SWIFT's own examples run Sod at 64 and 128, Sedov at 64^3.
 PROBLEMS = {"sod32": ("sod", 32), "sod64": ("sod", 64), "sod128": ("sod", 128),
             "sedov32": ("sedov", 32), "sedov64": ("sedov", 64)}
-# tests/data/peers/README.md: SWIFT's CFL 0.075 (its definition) = spf's 0.3 x (2h) / v_sig.
+# reference/peers/README.md: SWIFT's CFL 0.075 (its definition) = spf's 0.3 x (2h) / v_sig.
 SWIFT_CFL = 0.075
 SWIFT_ETA = 1.2348  # 48 neighbours with the cubic spline (SWIFT's own default)
 SWIFT_ALPHA = 0.8  # SWIFT minimal's Monaghan viscosity (its default); beta = 3 is built in

@@ -4,7 +4,7 @@ Per scene: CPU time against each of its error panels, spf's points with the Pare
 points no other point beats in both time and error), and SWIFT's points beside them: measured
 ones (time and error, from benchmarks/results/side_by_side_*.json, written by
 benchmarks/swift_side_by_side.py on the same particles) and, as horizontal lines, the errors
-tests/data/peers/README.md gives without a time.
+reference/peers/README.md gives without a time.
 """
 
 import json
@@ -17,7 +17,7 @@ from spf.snapshot import git_revision
 
 REPOSITORY = Path(__file__).resolve().parents[2]
 SIDE_BY_SIDE = REPOSITORY / "benchmarks" / "results"
-PEERS_README = REPOSITORY / "tests" / "data" / "peers" / "README.md"
+PEERS_README = REPOSITORY / "reference" / "peers" / "README.md"
 
 
 def _value(row_value):
@@ -184,7 +184,7 @@ def scene_figure(sweep, rows, out_dir):
     fig.text(0.01, 0.005, f"spf {timing['git_revision'] or git_revision()} | "
              f"NUMBA_NUM_THREADS {timing['threads']} | load (1 min) {min(loads):.1f}-"
              f"{max(loads):.1f}{under_load}\nSWIFT minimal: benchmarks/results (stars), "
-             "tests/data/peers/README.md (dotted)", fontsize=7, color="0.35", ha="left",
+             "reference/peers/README.md (dotted)", fontsize=7, color="0.35", ha="left",
              va="bottom")
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     path = Path(out_dir) / f"bench_{sweep.scene}.png"
@@ -264,7 +264,7 @@ def bench_section(bench_dir, relative_to=None):
     lines += ["", "### Figures", "",
               "CPU time against error; dashed: spf's Pareto front (no other point is both "
               "faster and more accurate); red stars: SWIFT minimal SPH measured on the same "
-              "particles; red dotted: SWIFT errors from tests/data/peers/README.md (no time).", ""]
+              "particles; red dotted: SWIFT errors from reference/peers/README.md (no time).", ""]
     base = Path(relative_to) if relative_to is not None else bench_dir
     for scene, name in meta.get("figures", {}).items():
         link = Path(os.path.relpath(bench_dir / name, base))

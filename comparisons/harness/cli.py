@@ -198,7 +198,7 @@ def _benchmark(args):
     refusals = cost_module.refusals(estimate, "benchmark")
     if refusals and not args.force:
         raise SceneError(refusals)
-    benchmark(tiles=args.tiles, startup=args.startup, out=args.json)
+    benchmark(tiles=args.tiles, startup=args.startup, out=args.json, scaling=args.scaling)
     return EXIT_PASSED
 
 
@@ -388,11 +388,14 @@ def build_parser():
                    help="glass tiles per side, >= 1 (default 3)")
     p.add_argument("--startup", action="store_true",
                    help="also time a tiny 'spf run glass' in a fresh process, twice")
+    p.add_argument("--scaling", action="store_true",
+                   help="also time a step from ~1e4 to ~1e6 particles and fit its power-law "
+                        "index in N (minutes)")
     p.add_argument("--json", metavar="FILE", help="write the numbers to a JSON file")
     p.add_argument("--force", action="store_true",
                    help="run even if the estimated memory exceeds the limit")
     p.set_defaults(func=_benchmark)
-    p = sub.add_parser("bench", help="run time against error for every scene",
+    p = command("bench", help="run time against error for every scene",
                        description="Sweep each scene over resolution and the knobs that trade "
                                    "speed for accuracy (N_SPH, Courant factor, opening angle, "
                                    "mesh, step); write DIR/bench.csv (timings, particle updates "
@@ -404,7 +407,7 @@ def build_parser():
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default reports/full/bench; --quick reports/quick/bench)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
-    p.add_argument("--repeats", type=int, metavar="N",
+    p.add_argument("--repeats", type=_positive_int, metavar="N",
                    help="runs per point, the least CPU time kept (default 1 quick, 2 full)")
     p.add_argument("--replot", action="store_true",
                    help="run nothing: redraw the figures from DIR/bench.csv")

@@ -98,6 +98,8 @@ def markdown(model):
     section = cross_code.markdown(model.get("cross_code", []))  # harness/cross_code.py
     if section:
         out += [section]
+    if model.get("bench"):  # spf bench's stored timings beside the report (harness/bench.py)
+        out += [model["bench"]]
     if claims:
         out += ["## Evidence", ""]
         for c in claims:

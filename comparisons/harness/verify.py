@@ -320,7 +320,16 @@ def judge(tier, planned, scenes, out, wall):
     return {"tier": tier, "rows": rows, "runs": real_runs, "figures": runs, "claims": claims,
             "discussions": discussions, "tables": tables, "notices": notices,
             "provenance": provenance_lines(real_runs, wall),
-            "cross_code": cross_code.build(real_runs, rows)}
+            "cross_code": cross_code.build(real_runs, rows), "bench": _bench_section(out)}
+
+
+def _bench_section(out):
+    """The report's run-time-against-error section when ``spf bench --out OUT/bench`` stored
+    its results beside this report (timings only: no verdict depends on them)."""
+    from .bench_figures import bench_section
+
+    bench_dir = Path(out) / "bench"
+    return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
 
 
 def provenance_lines(runs, wall):
