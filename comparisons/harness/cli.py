@@ -198,7 +198,7 @@ def _benchmark(args):
     refusals = cost_module.refusals(estimate, "benchmark")
     if refusals and not args.force:
         raise SceneError(refusals)
-    benchmark(tiles=args.tiles, startup=args.startup, out=args.json)
+    benchmark(tiles=args.tiles, startup=args.startup, out=args.json, scaling=args.scaling)
     return EXIT_PASSED
 
 
@@ -215,6 +215,18 @@ def _positive_int(text):
 def _common(parser):
     parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="print the traceback of an error")
+
+
+def _bench(args):
+    from .bench import bench, default_out, replot
+
+    if args.replot:
+        out, meta = replot(args.out or default_out(args.quick))
+    else:
+        out, meta = bench(quick=args.quick, out=args.out, only=args.only, repeats=args.repeats)
+    print(f"bench: {out / 'bench.csv'}  figures: {', '.join(meta['figures'].values())}  "
+          f"({meta['duration_s']:.0f} s, {meta['cores']} cores)")
+    return 0
 
 
 def build_parser():
@@ -376,10 +388,30 @@ def build_parser():
                    help="glass tiles per side, >= 1 (default 3)")
     p.add_argument("--startup", action="store_true",
                    help="also time a tiny 'spf run glass' in a fresh process, twice")
+    p.add_argument("--scaling", action="store_true",
+                   help="also time a step from ~1e4 to ~1e6 particles and fit its power-law "
+                        "index in N (minutes)")
     p.add_argument("--json", metavar="FILE", help="write the numbers to a JSON file")
     p.add_argument("--force", action="store_true",
                    help="run even if the estimated memory exceeds the limit")
     p.set_defaults(func=_benchmark)
+    p = command("bench", help="run time against error for every scene",
+                       description="Sweep each scene over resolution and the knobs that trade "
+                                   "speed for accuracy (N_SPH, Courant factor, opening angle, "
+                                   "mesh, step); write DIR/bench.csv (timings, particle updates "
+                                   "and the scene's metric rows per point) and "
+                                   "DIR/bench_SCENE.png (CPU time against error, Pareto front "
+                                   "and SWIFT's points).")
+    p.add_argument("--quick", action="store_true",
+                   help="small resolutions and few knobs, the cheap scenes only (minutes)")
+    p.add_argument("--out", metavar="DIR",
+                   help="output folder (default reports/full/bench; --quick reports/quick/bench)")
+    p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
+    p.add_argument("--repeats", type=_positive_int, metavar="N",
+                   help="runs per point, the least CPU time kept (default 1 quick, 2 full)")
+    p.add_argument("--replot", action="store_true",
+                   help="run nothing: redraw the figures from DIR/bench.csv")
+    p.set_defaults(func=_bench)
     return parser
 
 
