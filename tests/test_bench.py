@@ -48,10 +48,14 @@ def test_panel_sums_rows_and_takes_relative_errors_and_deficits():
 
 
 def test_every_registered_scene_has_a_sweep():
-    from comparisons.harness.bench import SWEEPS
+    from comparisons.harness.bench import NOT_SWEPT, SWEEPS
     from comparisons.harness.registry import scene_names
 
-    assert sorted(s.scene for s in SWEEPS) == sorted(scene_names())
+    swept = {s.scene for s in SWEEPS}
+    assert not swept & set(NOT_SWEPT)
+    registered = set(scene_names())
+    assert swept <= registered
+    assert registered - swept == {name for name in NOT_SWEPT if name in registered}
 
 
 def test_points_vary_one_knob_at_a_time_and_skip_knobs_the_scene_lacks():

@@ -127,6 +127,17 @@ SWEEPS = (
           warm_up={"travel_mpc": 0.01}, quick=False),
 )
 
+# Scenes bench does not sweep, each with why (a test holds SWEEPS and this to the registry).
+NOT_SWEPT = {
+    "cold_clump": "a stress scene: its own Courant sweep is the speed-accuracy trade "
+                  "(spf verify --tier stress)",
+    "noisy_glass": "a stress scene: energy drift over 10x a usual run, not an error to trade",
+    "cluster_halo_relax": "set 4's relaxation (cached): its cost is paid once per halo",
+    "cluster_halo": "set 4's 1 Gyr halo: one run per model, not a resolution ladder",
+    "infall_clump": "set 4's clump preparation (cached)",
+    "cluster_infall": "set 4's infall: the paper's seven runs, not a resolution ladder",
+}
+
 
 def sweep_for(name):
     for sweep in SWEEPS:
