@@ -213,7 +213,9 @@ def execute(pending, jobs=1, executor="local", scheduler=None, log=print):
 
 def _finished(case, summary, log):
     case.summary, case.status = summary, "ran"
-    verdict = {True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]]
+    judged = [c for c in summary.get("checks", []) if c.get("kind") != "info"]
+    verdict = ({True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]] if judged
+               else "INFO (measured values only)")
     log(f"[spf verify] {case.scene.NAME} / {case.name}: {verdict} "
         f"({summary['wall_s']:.1f} s, {summary['steps']} steps)")
 
@@ -257,7 +259,10 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
     if not judged:
         message = (f"verify ran no checks: the tier {tier!r} has no cases for "
                    f"{', '.join(s.NAME for s in scenes)}" if not planned else
-                   "verify ran no checks: no case of the tier has a usable result")
+                   "verify ran no checks: no case of the tier has a usable result"
+                   if all(c.summary is None for c in planned) else
+                   "verify ran no checks: its cases measured values only (info rows), none "
+                   "is judged alone")
         return Outcome(NO_CHECKS, out, 0, 0, message, model["runs"])
     ok = passed == len(judged) and not missing
     message = (f"{passed} of {len(judged)} checks passed"
