@@ -18,7 +18,8 @@ from .symmetrisation import symmetrisation_id
 
 @dataclass(frozen=True)
 class Hydro:
-    """SPH hydrodynamics: density, smoothing lengths, pressure and viscous forces.
+    """SPH hydrodynamics: density, smoothing lengths, pressure and viscous forces, of the gas
+    (particle_type 0); collisionless particles take part in gravity only (spf.species).
 
     symmetrisation: kernel | arithmetic (paper default) | harmonic | geometric.
     smoothing: ``hydra`` (Thacker et al. 2000 per-step update) or ``exact`` (count solve).

@@ -14,13 +14,16 @@ from .density import (density_sum, exact_smoothing_lengths, hydra_update,
 from .hydro import balsara_factor, hydro_forces
 from .kernels import kernel_id
 from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
+from .species import GasSubset
 from .symmetrisation import symmetrisation_id
 
 FORCE, CONSTRAINT, MEASUREMENT = "force", "constraint", "measurement"
 
 
 class HydroTerm:
-    """SPH density and forces (spf.physics.Hydro)."""
+    """SPH density and forces (spf.physics.Hydro) on the gas; collisionless particles (dark
+    matter) are left to gravity: their hydro acceleration and du/dt are zero, their density,
+    pressure and h untouched, and they do not limit the hydro time step (spf.species)."""
 
     role = FORCE
     name = "hydro"
@@ -30,117 +33,137 @@ class HydroTerm:
         self.symmetrisation = symmetrisation_id(spec.symmetrisation)
         self.kernel = kernel_id(spec.kernel)
         particles = state.particles
-        if np.any(particles.particle_type != 0):
-            raise NotImplementedError("the hydro term acts on gas only; this scene has "
-                                      "collisionless particles, which it does not yet support")
-        h = particles.smoothing_length
+        self.gas = GasSubset(particles)
+        if self.gas.n_gas == 0:
+            raise ValueError("the hydro term needs gas particles (particle_type 0); every "
+                             f"one of the {particles.n} particles is collisionless")
+        gas = self.gas
+        h = gas.take(particles.smoothing_length)
         if spec.smoothing == "exact" or np.any(h <= 0.0):
             # Start from the exact count solution whenever h is not given.
-            particles.smoothing_length = exact_smoothing_lengths(
-                particles.position, spec.n_sph, state.box, spec.h_min)
-            state.per_particle["n_neigh"] = np.full(particles.n, float(spec.n_sph))
+            gas.put(particles.smoothing_length, exact_smoothing_lengths(
+                gas.take(particles.position), spec.n_sph, state.box, spec.h_min))
+            state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         elif "n_neigh" not in state.per_particle:
-            state.per_particle["n_neigh"] = np.full(particles.n, float(spec.n_sph))
+            state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         self.first = True
-        self.pairs = None  # (offsets, index, build positions, build radii, build ids)
-        self.handed_order = None  # the cell order this term gave the integrator at its build
+        self.pairs = None  # (offsets, index, build positions, build radii, build ids), of the gas
+        self.handed_order = None  # the gas's cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
     def refresh(self, state):
         """Particles were re-sorted: permute the pair list if they were re-sorted by the order
         this term's last build handed out (the integrator's reordering), else drop it."""
         order, self.handed_order = self.handed_order, None
+        self.gas = GasSubset(state.particles)
         if self.pairs is None:
             return
         offsets, index, built_at, radius, ids = self.pairs
-        if order is None or len(order) != len(ids) or not np.array_equal(ids[order],
-                                                                         state.particles.ids):
+        if order is None or len(order) != len(ids) or not np.array_equal(
+                ids[order], self.gas.take(state.particles.ids)):
             self.pairs = None
             return
         offsets, index = permute_pairs(offsets, index, order)
         self.pairs = (offsets, index, built_at[order], radius[order], ids[order])
 
-    def _pair_list(self, state):
-        """The pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet skin
-        no longer covers the particles' relative motion (neighbours.skin_covers)."""
-        p = state.particles
+    def _pair_list(self, state, position, h):
+        """The gas's pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet
+        skin no longer covers the particles' relative motion (neighbours.skin_covers)."""
         if self.pairs is not None:
             offsets, index, built_at, radius, _ = self.pairs
-            if skin_covers(p.position, built_at, kernel_lengths(state.box), p.smoothing_length,
-                           radius):
+            if skin_covers(position, built_at, kernel_lengths(state.box), h, radius):
                 return offsets, index
-        radius = 2.0 * p.smoothing_length * (1.0 + self.spec.neighbour_skin)
-        offsets, index, _, order = neighbour_list(p.position, radius, state.box)
-        state.cell_order = order
+        radius = 2.0 * h * (1.0 + self.spec.neighbour_skin)
+        offsets, index, _, order = neighbour_list(position, radius, state.box)
+        state.cell_order = self.gas.full_order(order)
         self.handed_order = order
-        self.pairs = (offsets, index, p.position.copy(), radius, p.ids.copy())
+        self.pairs = (offsets, index, position.copy(), radius,
+                      self.gas.take(state.particles.ids).copy())
         self.builds += 1
         return offsets, index
 
     def add_forces(self, state, velocity, internal_energy):
         spec = self.spec
         p = state.particles
+        gas = self.gas
+        position = gas.take(p.position)
         if not self.first:
             if spec.smoothing == "hydra":
-                p.smoothing_length = hydra_update(p.smoothing_length, state.per_particle["n_neigh"],
-                                                  spec.n_sph, spec.h_min)
+                gas.put(p.smoothing_length, hydra_update(
+                    gas.take(p.smoothing_length), gas.take(state.per_particle["n_neigh"]),
+                    spec.n_sph, spec.h_min))
             else:
-                p.smoothing_length = exact_smoothing_lengths(p.position, spec.n_sph, state.box,
-                                                             spec.h_min)
+                gas.put(p.smoothing_length, exact_smoothing_lengths(position, spec.n_sph,
+                                                                    state.box, spec.h_min))
         self.first = False
-        h = p.smoothing_length
-        offsets, index = self._pair_list(state)
+        h = gas.take(p.smoothing_length)
+        offsets, index = self._pair_list(state, position, h)
         lengths = kernel_lengths(state.box)
-        n_neigh = np.empty(p.n)  # N_neigh includes i itself
-        density_sum(p.position, p.mass, h, offsets, index, lengths,
-                    self.symmetrisation, self.kernel, p.density, n_neigh,
+        n = gas.n_gas
+        mass = gas.take(p.mass)
+        group = gas.take(p.group)
+        velocity = gas.take(velocity)
+        internal_energy = gas.take(internal_energy)
+        density = gas.take(p.density)
+        n_neigh = np.empty(n)  # N_neigh includes i itself
+        density_sum(position, mass, h, offsets, index, lengths,
+                    self.symmetrisation, self.kernel, density, n_neigh,
                     spec.neighbour_count, spec.density_estimate)
-        state.per_particle["n_neigh"] = n_neigh
+        gas.put(p.density, density)
+        state.per_particle["n_neigh"] = gas.expand(n_neigh)
         gamma = spec.gamma
-        p.pressure = (gamma - 1.0) * p.density * internal_energy
+        pressure = (gamma - 1.0) * density * internal_energy
+        if gas.all_gas:
+            p.pressure = pressure
+        else:
+            gas.put(p.pressure, pressure)
         sound_speed = np.sqrt(gamma * (gamma - 1.0) * internal_energy)
         if spec.balsara:
-            divergence = np.empty(p.n)
-            curl = np.empty(p.n)
-            velocity_divergence_curl(p.position, velocity, p.mass, p.density, h, offsets, index,
+            divergence = np.empty(n)
+            curl = np.empty(n)
+            velocity_divergence_curl(position, velocity, mass, density, h, offsets, index,
                                      lengths, self.symmetrisation, self.kernel,
-                                     divergence, curl, p.group, spec.tc92_group)
+                                     divergence, curl, group, spec.tc92_group)
             balsara = balsara_factor(divergence, curl, sound_speed, h)
         else:
             balsara = None
-        acceleration = np.empty((p.n, 3))
-        dudt = np.empty(p.n)
-        signal_speed = np.empty(p.n)
-        viscous = np.empty((p.n, 3)) if spec.split_viscosity else np.empty((0, 3))
-        hydro_forces(p.position, velocity, p.mass, h, p.density, p.pressure, sound_speed,
+        acceleration = np.empty((n, 3))
+        dudt = np.empty(n)
+        signal_speed = np.empty(n)
+        viscous = np.empty((n, 3)) if spec.split_viscosity else np.empty((0, 3))
+        hydro_forces(position, velocity, mass, h, density, pressure, sound_speed,
                      balsara, offsets, index, lengths, self.symmetrisation,
                      self.kernel, spec.alpha, spec.beta, spec.eta2, acceleration, dudt,
                      signal_speed, viscous, spec.split_viscosity, spec.viscosity_density,
-                     p.group, spec.tc92_group)
-        state.acceleration += acceleration
+                     group, spec.tc92_group)
+        gas.add(state.acceleration, acceleration)
         if spec.adiabatic:
-            state.dudt += dudt
-        state.per_particle["hydro_acceleration"] = acceleration
+            gas.add(state.dudt, dudt)
+        state.per_particle["hydro_acceleration"] = gas.expand(acceleration)
         if spec.split_viscosity:
-            state.per_particle["viscous_acceleration"] = viscous
-        state.per_particle["signal_speed"] = signal_speed
-        state.per_particle["hydro_dudt"] = dudt
+            state.per_particle["viscous_acceleration"] = gas.expand(viscous)
+        state.per_particle["signal_speed"] = gas.expand(signal_speed)
+        state.per_particle["hydro_dudt"] = gas.expand(dudt)
         state.neighbour_pairs = int(offsets[-1])
 
     def timestep(self, state):
         p = state.particles
-        signal_speed = state.per_particle["signal_speed"]
-        dt = self.spec.courant * float(np.min(p.smoothing_length / signal_speed))
+        gas = self.gas
+        signal_speed = gas.take(state.per_particle["signal_speed"])
+        dt = self.spec.courant * float(np.min(gas.take(p.smoothing_length) / signal_speed))
         if self.spec.adiabatic:
-            dudt = state.per_particle["hydro_dudt"]
+            dudt = gas.take(state.per_particle["hydro_dudt"])
             falling = dudt < 0.0
             if falling.any():
-                dt_u = self.spec.energy_factor * np.min(p.internal_energy[falling] / -dudt[falling])
+                u = gas.take(p.internal_energy)
+                dt_u = self.spec.energy_factor * np.min(u[falling] / -dudt[falling])
                 dt = min(dt, float(dt_u))
         return dt
 
     def length_scale(self, state):
-        return state.particles.smoothing_length
+        """h on the gas; infinite on collisionless particles, whose acceleration limit is
+        gravity's (its softening)."""
+        return self.gas.expand(self.gas.take(state.particles.smoothing_length), fill=np.inf)
 
 
 class GravityTerm:
