@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .centres import SHRINK
 from .density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS
 from .hydro import VISCOSITY_DENSITIES
 from .kernels import kernel_id
@@ -219,3 +220,29 @@ class GroupNeighbourhood:
         if len(self.bins) < 2 or any(b <= a for a, b in zip(self.bins, self.bins[1:])):
             raise ValueError("GroupNeighbourhood.bins must be at least two ascending edges, "
                              f"got {self.bins!r}")
+
+
+@dataclass(frozen=True)
+class GroupCore:
+    """Measurement: the centre of the densest part of the particles of ``groups`` by a shrinking
+    sphere (Power et al. 2003; spf.centres), its velocity, radius and count, every ``every``
+    steps. The sphere shrinks by ``shrink`` per iteration and stops before it would hold fewer
+    than max(minimum_count, minimum_fraction x members). Open boxes only."""
+
+    groups: tuple
+    minimum_count: int = 1
+    minimum_fraction: float = 0.5
+    shrink: float = SHRINK
+    every: int = 1
+    name: str = None
+
+    def __post_init__(self):
+        if not self.groups:
+            raise ValueError("GroupCore.groups must name at least one group tag")
+        if not 0.0 <= self.minimum_fraction <= 1.0:
+            raise ValueError(f"GroupCore.minimum_fraction must lie in [0, 1], got "
+                             f"{self.minimum_fraction!r}")
+        if not 0.0 < self.shrink < 1.0:
+            raise ValueError(f"GroupCore.shrink must lie in (0, 1), got {self.shrink!r}")
+        if not (int(self.every) == self.every and self.every >= 1):
+            raise ValueError(f"GroupCore.every must be a whole number >= 1, got {self.every!r}")

@@ -9,6 +9,7 @@ Three roles, called by the step loop only when a scene asked for them:
 import numpy as np
 
 from . import physics
+from .centres import GroupCoreMeasurement
 from .density import (density_sum, exact_smoothing_lengths, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
@@ -513,6 +514,7 @@ TERMS = {
     physics.GroupMotion: GroupMotionMeasurement,
     physics.Samples: SamplesMeasurement,
     physics.GroupNeighbourhood: GroupNeighbourhoodMeasurement,
+    physics.GroupCore: GroupCoreMeasurement,
 }
 
 

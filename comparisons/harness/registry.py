@@ -14,6 +14,8 @@ SCENE_MODULES = {  # in the order spf verify runs them and the report lists them
     "clump_stability": "comparisons.scenes.clump_stability",
     "drag_fixed": "comparisons.scenes.drag_fixed",
     "drag_decelerating": "comparisons.scenes.drag_decelerating",
+    "cluster_halo_relax": "comparisons.scenes.cluster_halo_relax",
+    "cluster_halo": "comparisons.scenes.cluster_halo",
 }
 
 
