@@ -16,6 +16,8 @@ SCENE_MODULES = {  # in the order spf verify runs them and the report lists them
     "drag_decelerating": "comparisons.scenes.drag_decelerating",
     "cluster_halo_relax": "comparisons.scenes.cluster_halo_relax",
     "cluster_halo": "comparisons.scenes.cluster_halo",
+    "infall_clump": "comparisons.scenes.infall_clump",
+    "cluster_infall": "comparisons.scenes.cluster_infall",
 }
 
 

@@ -50,7 +50,7 @@ box = model.box
 
 
 def cost(p):
-    """The evolution after the (cached) relaxation: Courant steps at the centre (measured 250
+    """The evolution after the (cached) relaxation: Courant steps at the centre (measured 214
     at the default, estimated 220)."""
     return Cost(2 * p.n_halo, relax.halo_steps(p, p.t_end))
 
