@@ -12,7 +12,7 @@ import numpy as np
 
 from .centres import SHRINK
 from .density import DENSITY_ESTIMATES, NEIGHBOUR_COUNTS
-from .hydro import VISCOSITY_DENSITIES
+from .hydro import EQUATIONS, VISCOSITY_DENSITIES
 from .kernels import kernel_id
 from .symmetrisation import symmetrisation_id
 
@@ -28,7 +28,8 @@ class Hydro:
     alpha, beta: Monaghan viscosity (1, 2: the standard values; the paper does not print them).
     eta2: the 0.01 h_ij^2 softening of mu_ij (Monaghan 1992).
     courant: dt <= courant h_i / v_sig,i (0.3, inferred; hydra's own factor is unpublished).
-    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred).
+    energy_factor: dt <= energy_factor u_i/|du_i/dt| where u falls (keeps u > 0; inferred);
+        inf switches this limit off.
     adiabatic: False holds u fixed (isothermal relaxation of glasses and clumps).
     neighbour_skin: the pair list is built to 2h (1 + skin) and reused while the particles'
         motion stays inside the skin (0 rebuilds every step; results agree to round-off).
@@ -44,6 +45,9 @@ class Hydro:
     tc92_group: with kernel ``cubic_spline_tc92``, -1 applies the Thomas & Couchman gradient to
         every pair; a group tag g >= 0 (Particles.group) only to pairs with both particles in
         group g, every other pair taking the plain M4 gradient.
+    equations: ``hydra`` (the pair kernel W_ij in the pressure terms, Thacker et al. 2000: no
+        grad-h terms) or ``grad_h`` (each particle's own kernel with its grad-h factor, the
+        form of modern codes such as SWIFT's minimal SPH; spf.hydro).
     """
 
     symmetrisation: str = "arithmetic"
@@ -65,13 +69,15 @@ class Hydro:
     density_estimate: str = "symmetrised"
     viscosity_density: str = "arithmetic"
     tc92_group: int = -1
+    equations: str = "hydra"
 
     def __post_init__(self):
         symmetrisation_id(self.symmetrisation)
         kernel_id(self.kernel)
         for name, valid in (("neighbour_count", NEIGHBOUR_COUNTS),
                             ("density_estimate", DENSITY_ESTIMATES),
-                            ("viscosity_density", VISCOSITY_DENSITIES)):
+                            ("viscosity_density", VISCOSITY_DENSITIES),
+                            ("equations", EQUATIONS)):
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown Hydro.{name} {getattr(self, name)!r}; valid: "
                                  f"{', '.join(valid)}")
@@ -83,6 +89,10 @@ class Hydro:
             raise ValueError(f"Hydro.tc92_group = {self.tc92_group} selects where the Thomas & "
                              f"Couchman gradient applies; it needs kernel 'cubic_spline_tc92', "
                              f"got {self.kernel!r}")
+        if self.equations == "grad_h" and self.tc92_group >= 0:
+            raise ValueError("Hydro.equations = 'grad_h' uses each particle's own kernel, which "
+                             "has no pair to restrict the Thomas & Couchman gradient to: use "
+                             "tc92_group = -1")
         if self.smoothing not in ("hydra", "exact"):
             raise ValueError(f"unknown smoothing {self.smoothing!r}; valid: hydra, exact")
         if not (int(self.n_sph) == self.n_sph and self.n_sph >= 2):
@@ -94,8 +104,13 @@ class Hydro:
             raise ValueError(f"Hydro.gamma must be > 1, got {self.gamma!r}")
         if not 0.0 <= self.neighbour_skin <= 1.0:
             raise ValueError(f"Hydro.neighbour_skin must be in [0, 1], got {self.neighbour_skin!r}")
-        if not 0.0 < self.courant <= 1.0:
-            raise ValueError(f"Hydro.courant must be in (0, 1], got {self.courant!r}")
+        # Above ~1 an explicit step outruns the signal across h and the run is expected to
+        # break down; such values are allowed for the stability stress tier, which shows it.
+        if not (0.0 < self.courant < float("inf")):
+            raise ValueError(f"Hydro.courant must be positive and finite, got {self.courant!r}")
+        if not self.energy_factor > 0.0:
+            raise ValueError(f"Hydro.energy_factor must be > 0 (inf switches the limit off), "
+                             f"got {self.energy_factor!r}")
 
 
 @dataclass(frozen=True)
