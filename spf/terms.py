@@ -13,6 +13,7 @@ masks) is rebuilt by the constructor instead.
 import numpy as np
 
 from . import physics
+from .centres import GroupCoreMeasurement
 from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
@@ -584,6 +585,7 @@ TERMS = {
     physics.GroupMotion: GroupMotionMeasurement,
     physics.Samples: SamplesMeasurement,
     physics.GroupNeighbourhood: GroupNeighbourhoodMeasurement,
+    physics.GroupCore: GroupCoreMeasurement,
 }
 
 
