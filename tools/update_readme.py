@@ -1,47 +1,65 @@
-"""Rewrite the README's generated block (between the headline markers) from a committed
-report's summary.json, so that the README's numbers are the report's and cannot go stale.
+"""Rewrite the README's generated blocks (between their markers) from the committed reports'
+summary.json files, so that the README's numbers are the reports' and cannot go stale.
 
-    python tools/update_readme.py            # from reports/full/summary.json
+    python tools/update_readme.py            # every block, from reports/TIER/summary.json
     python tools/update_readme.py --check    # exit 1 if the README differs (tests run this)
+
+A block is opened by ``<!-- generated from reports/TIER/summary.json by tools/update_readme.py:
+begin -->`` and closed by the same marker ending in ``end -->``; TIER names the report.
 """
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-BEGIN = "<!-- generated from reports/full/summary.json by tools/update_readme.py: begin -->"
-END = "<!-- generated from reports/full/summary.json by tools/update_readme.py: end -->"
+MARKER = "<!-- generated from reports/{tier}/summary.json by tools/update_readme.py: {edge} -->"
+BLOCK = re.compile(re.escape(MARKER.format(tier="TIER", edge="begin"))
+                   .replace("TIER", r"(?P<tier>[A-Za-z0-9_-]+)")
+                   + r".*?" + re.escape(MARKER.format(tier="TIER", edge="end"))
+                   .replace("TIER", r"(?P=tier)"), re.S)
 
 
-def block(summary):
-    """The README's headline block: the report's headline, provenance and paper claims."""
-    lines = [BEGIN, "", f"**{summary['headline']}**", ""]
+def _cell(text):
+    return str(text).replace("\n", " ").replace("|", "\\|")
+
+
+def block(summary, tier):
+    """A README block: the report's headline, its provenance and its claims with verdicts."""
+    lines = [MARKER.format(tier=tier, edge="begin"), "", f"**{summary['headline']}**", ""]
     lines += [f"- {line}" for line in summary["provenance"]]
-    paper = [c for c in summary["claims"] if c["section"] == "paper"]
-    if paper:
-        lines += ["", "| the paper's claim | paper | spf | verdict |", "|---|---|---|---|"]
-        lines += [f"| {c['title']} | {c['reference']} | {c['measured']} | {c['verdict']} |"
-                  .replace("\n", " ") for c in paper]
-    return "\n".join(lines + ["", END])
+    if summary.get("claims"):
+        lines += ["", "| claim | paper or reference | spf | verdict |", "|---|---|---|---|"]
+        lines += [f"| {_cell(c['title'])} | {_cell(c['reference'])} | {_cell(c['measured'])} "
+                  f"| {c['verdict']} |" for c in summary["claims"]]
+    return "\n".join(lines + ["", MARKER.format(tier=tier, edge="end")])
 
 
-def updated(readme, summary):
-    start, end = readme.index(BEGIN), readme.index(END) + len(END)
-    return readme[:start] + block(summary) + readme[end:]
+def updated(readme, reports=ROOT / "reports"):
+    """The README with every generated block rebuilt from reports/TIER/summary.json."""
+    def rebuild(match):
+        tier = match.group("tier")
+        summary = json.loads((Path(reports) / tier / "summary.json").read_text())
+        return block(summary, tier)
+
+    return BLOCK.sub(rebuild, readme)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--summary", default=ROOT / "reports" / "full" / "summary.json")
-    parser.add_argument("--check", action="store_true")
+    parser.add_argument("--reports", default=ROOT / "reports", help="the reports folder")
+    parser.add_argument("--check", action="store_true",
+                        help="change nothing; exit 1 if the README's blocks are stale")
     args = parser.parse_args()
-    summary = json.loads(Path(args.summary).read_text())
     readme_path = ROOT / "README.md"
     readme = readme_path.read_text()
-    new = updated(readme, summary)
+    new = updated(readme, args.reports)
     if args.check:
+        if new != readme:
+            print("README.md: a generated block differs from its report; run "
+                  "python tools/update_readme.py", file=sys.stderr)
         sys.exit(0 if new == readme else 1)
     readme_path.write_text(new)
 

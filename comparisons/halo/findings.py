@@ -103,7 +103,10 @@ def tier_rows(summaries):
 
 def claims(summaries, rows):
     from ..harness.claims import PAPER, figure_of, from_rows, select
+    from ..scenes.cluster_infall import PAPER_CASES
 
+    if not any(s["case"].split(" (")[0] in PAPER_CASES for s in summaries):
+        return []  # a smoke run (the quick tier) tests the machinery, not the paper's findings
     tier = [r for r in rows if r["case"] == "tier"]
     out = []
     figure = "cluster_infall_figure1.png"
@@ -129,6 +132,13 @@ def _value(rows, name, case=None):
 
 def discussion(summaries, rows):
     """Prose for the report, every number from the rows and runs."""
+    from ..scenes.cluster_infall import PAPER_CASES
+
+    if not any(s["case"].split(" (")[0] in PAPER_CASES for s in summaries):
+        return ("This tier runs set 4 only as a smoke case (" + ", ".join(
+            f"'{s['case']}': {s['n_particles']} particles, {s['steps']} steps" for s in summaries)
+            + "): it exercises the halo, the clump, the core's path and the hydro work, not "
+            "the paper's findings, which the full tier's runs judge.")
     runs = runs_by_role(summaries)
     lines = []
     for n, by in sorted(runs.items()):
@@ -147,8 +157,8 @@ def discussion(summaries, rows):
                      f"{r['tolerance']:.3g} ({r['reference']}).")
     if not any(NAMES["resolution"] in r["check"] for r in tier):
         lines.append("The resolution comparison is not made in this tier: it needs the gas-only "
-                     "clump at both resolutions over a common time (the stress tier runs all "
-                     "seven to 1 Gyr).")
+                     "clump at both resolutions over a common time (the full tier's high-resolution "
+                     "case).")
     for s in summaries:
         case = s["case"]
         lines.append(f"Run '{case}': {s['steps']} steps, "

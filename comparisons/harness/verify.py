@@ -324,7 +324,7 @@ def judge(tier, planned, scenes, out, wall):
     real_runs = [s for s in runs if not s.get("figure_only")]
     return {"tier": tier, "rows": rows, "runs": real_runs, "figures": runs, "claims": claims,
             "discussions": discussions, "tables": tables, "notices": notices,
-            "provenance": provenance_lines(real_runs, wall),
+            "provenance": provenance_lines(real_runs, wall, tier, scenes),
             "cross_code": cross_code.build(real_runs, rows), "bench": _bench_section(out)}
 
 
@@ -337,8 +337,9 @@ def _bench_section(out):
     return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
 
 
-def provenance_lines(runs, wall):
-    """Which code made the runs (stated once when they share it), what the tier cost."""
+def provenance_lines(runs, wall, tier=None, scenes=None):
+    """Which code made the runs (stated once when they share it), what the tier cost, and the
+    tier's scenes this report leaves out (``--only``)."""
     revisions = sorted({s.get("revision") or s.get("git_revision", "unknown") for s in runs})
     unclean = sum(1 for s in runs if s.get("clean") is not True)
     hashes = {}
@@ -357,6 +358,13 @@ def provenance_lines(runs, wall):
         lines.append(f"run time of the tier: {total:.0f} s ({total / 3600:.2f} h), the sum of "
                      f"each run's wall time on {os.cpu_count()} cores; this invocation "
                      f"{wall:.1f} s")
+    if scenes is not None and tier is not None:
+        chosen = {scene.NAME for scene in scenes}
+        left_out = [name for name in scene_names()
+                    if name not in chosen and cases(get_scene(name), tier)]
+        if left_out:
+            lines.append(f"scenes of the {tier} tier not in this report (`--only`): "
+                         + ", ".join(left_out))
     lines.append(f"report built by revision `{revision()}`")
     return lines
 
