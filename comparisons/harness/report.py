@@ -11,6 +11,7 @@ Cells that do not apply are empty, never "nan"; numbers carry the precision thei
 import base64
 import html
 import io
+import math
 import os
 from pathlib import Path
 
@@ -114,7 +115,7 @@ def markdown(model):
     if alternative:
         out += ['<a id="alternative-reading"></a>', "",
                 "## The alternative reading of the drag law (not counted in the verdicts)", "",
-                model.get("alternative_text", ""), "",
+                alternative_text(), "",
                 table(["case", "comparison", "spf", "paper", "combined error", "apart"],
                       [[r["case"], r["check"].split(": ", 1)[-1],
                         number(r["measured"]), number(r["expected"]), number(r["tolerance"]),
@@ -144,12 +145,25 @@ def markdown(model):
     return "\n".join(out) + "\n"
 
 
+def alternative_text():
+    """What the alternative-reading rows are, with the two values of a0 from the reference."""
+    from reference.drag import A0_ALTERNATIVE, A0_PRINTED
+
+    return (f"The same measured drags inverted through eq. 1 with a0 = {A0_ALTERNATIVE:g} cm "
+            f"instead of the printed a0 = {A0_PRINTED:g} cm, the primary reading "
+            "(reference/drag.py and docs/design.md give the evidence for each from the "
+            "paper's own numbers). These rows are measured values set beside the paper's, not "
+            "verdicts: no pass count or headline includes them. \"apart\" is |spf - paper| in "
+            "units of the combined error, where the paper gives a value.")
+
+
 def _apart(row):
     """|measured - expected| in units of the combined error (alternative-reading rows)."""
     try:
-        return f"{abs(float(row['measured']) - float(row['expected'])) / float(row['tolerance']):.1f} σ"
+        apart = abs(float(row["measured"]) - float(row["expected"])) / float(row["tolerance"])
     except (TypeError, ValueError, ZeroDivisionError):
         return ""
+    return f"{apart:.1f} σ" if math.isfinite(apart) else ""
 
 
 CSS = ("body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;"
