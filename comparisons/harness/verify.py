@@ -22,6 +22,7 @@ import os
 import re
 import time
 from dataclasses import dataclass, field
+from datetime import datetime
 from pathlib import Path
 
 import pandas as pd
@@ -324,7 +325,8 @@ def judge(tier, planned, scenes, out, wall):
     real_runs = [s for s in runs if not s.get("figure_only")]
     return {"tier": tier, "rows": rows, "runs": real_runs, "figures": runs, "claims": claims,
             "discussions": discussions, "tables": tables, "notices": notices,
-            "provenance": provenance_lines(real_runs, wall, tier, scenes),
+            "provenance": provenance_lines(real_runs, wall, tier, scenes,
+                                           run_span(real_runs, out)),
             "cross_code": cross_code.build(real_runs, rows), "bench": _bench_section(out)}
 
 
@@ -337,7 +339,24 @@ def _bench_section(out):
     return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
 
 
-def provenance_lines(runs, wall, tier=None, scenes=None):
+def run_span(runs, out):
+    """(first start, last end) of the runs from their run.log time stamps, or None."""
+    stamps = []
+    for s in runs:
+        log_path = Path(out) / s.get("out_dir", "") / "run.log"
+        try:
+            lines = [line for line in log_path.read_text().splitlines() if line.strip()]
+        except OSError:
+            continue
+        for line in (lines[0], lines[-1]) if lines else ():
+            try:
+                stamps.append(datetime.strptime(line[:19], "%Y-%m-%d %H:%M:%S"))
+            except ValueError:
+                pass
+    return (min(stamps), max(stamps)) if stamps else None
+
+
+def provenance_lines(runs, wall, tier=None, scenes=None, span=None):
     """Which code made the runs (stated once when they share it), what the tier cost, and the
     tier's scenes this report leaves out (``--only``)."""
     revisions = sorted({s.get("revision") or s.get("git_revision", "unknown") for s in runs})
@@ -358,6 +377,11 @@ def provenance_lines(runs, wall, tier=None, scenes=None):
         lines.append(f"run time of the tier: {total:.0f} s ({total / 3600:.2f} h), the sum of "
                      f"each run's wall time on {os.cpu_count()} cores; this invocation "
                      f"{wall:.1f} s")
+    if span is not None:
+        first, last = span
+        elapsed = (last - first).total_seconds()
+        lines.append(f"the runs took place from {first:%Y-%m-%d %H:%M} to {last:%Y-%m-%d %H:%M} "
+                     f"(run.log time stamps): {elapsed:.0f} s ({elapsed / 3600:.2f} h) end to end")
     if scenes is not None and tier is not None:
         chosen = {scene.NAME for scene in scenes}
         left_out = [name for name in scene_names()
