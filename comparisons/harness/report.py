@@ -125,6 +125,12 @@ def markdown(model):
         out += [f'<a id="{anchor("scene", scene)}"></a>', "", f"## {scene}", ""]
         if text:
             out += [text.strip(), ""]
+        shown = {c.figure for c in claims if c.figure}
+        for entry in model.get("figures", []):  # the tier's own figures (tier_figure)
+            if (entry.get("figure_only") and entry["scene"] == scene
+                    and entry["figure"] not in shown):
+                out += [_figure(entry["figure"], f"{scene}: the tier's figure across its "
+                                                 "cases"), ""]
         for markdown_text in model["tables"].get(scene, []):
             out += [markdown_text.strip(), ""]
         scene_judged = [r for r in scene_rows if r["kind"] != "info"]

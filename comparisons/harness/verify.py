@@ -312,7 +312,10 @@ def judge(tier, planned, scenes, out, wall):
                 tables.setdefault(scene.NAME, []).append(
                     "Figures of the runs: " + ", ".join(
                         f"[{s['case']}]({s['out_dir']}/{s['figure']})" for s in figures) + ".")
-            made = (scene.claims(summaries, scene_rows) if hasattr(scene, "claims")
+            # a case judged only across its sweep (summary "judged": False) is evidence for the
+            # sweep's tier rows, not a claim of its own
+            judged_runs = [s for s in summaries if s.get("judged", True)]
+            made = (scene.claims(judged_runs, scene_rows) if hasattr(scene, "claims")
                     else default_claims(scene, scene_rows))
             for claim in made:  # a figure the tier did not draw is not shown
                 if claim.figure and not (out / claim.figure).exists():
