@@ -36,6 +36,9 @@ def _verdict_text(verdict):
     return f"**{verdict}**" if verdict == "FAIL" else verdict
 
 
+HEADLINE_FAILURES_NAMED = 3  # more failing claims than this are named in the table, not here
+
+
 def headline(claims, judged_rows):
     """One generated paragraph: how many claims of each section hold, which do not."""
     sentences = []
@@ -46,8 +49,10 @@ def headline(claims, judged_rows):
         failed = [c.title for c in group if c.verdict == "FAIL"]
         passed = len(group) - len(failed)
         text = f"{passed} of {len(group)} {noun} hold"
-        if failed:
+        if 0 < len(failed) <= HEADLINE_FAILURES_NAMED:
             text += " (not: " + "; ".join(failed) + ")"
+        elif failed:
+            text += f" ({len(failed)} do not: marked FAIL in the table below)"
         sentences.append(text)
     n_pass = sum(r["passed"] is True for r in judged_rows)
     sentences.append(f"{n_pass} of {len(judged_rows)} checks pass")
