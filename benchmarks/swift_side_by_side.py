@@ -1,6 +1,6 @@
 """spf and SWIFT side by side on the same particles, judged by the same exact solutions.
 
-    python benchmarks/swift_side_by_side.py --swift /work/swift-build/swift \
+    python benchmarks/swift_side_by_side.py --swift path/to/swift-build/swift \
         --problems sod64 sedov64 --out benchmarks/results/
 
 A developer's tool (issue 11), not part of CI. For each problem it runs ``spf run SCENE`` (which
@@ -29,6 +29,7 @@ import argparse
 import dataclasses
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -232,6 +233,38 @@ def warm_up(scenes, work, threads):
         print(f"warm-up {scene_name} (untimed): {record['wall_s']:.1f} s", flush=True)
 
 
+def portable(value, replacements):
+    """The record with this machine's paths replaced by names (WORK, SWIFT_BUILD, python), so a
+    committed result holds no machine paths."""
+    if isinstance(value, str):
+        for old, new in replacements:
+            value = value.replace(old, new)
+        return value
+    if isinstance(value, dict):
+        return {k: portable(v, replacements) for k, v in value.items()}
+    if isinstance(value, list):
+        return [portable(v, replacements) for v in value]
+    return value
+
+
+# Machine paths in records written before portable() existed, as patterns
+PATTERNS = ((r"/\S*/bin/python[0-9.]*", "python"), (r"/\S*/tmp-swift/work", "WORK"),
+            (r"/\S*/swift-build", "SWIFT_BUILD"))
+
+
+def _scrub(value):
+    """Machine paths of an old record (any python, work and swift-build folders) as names."""
+    if isinstance(value, str):
+        for pattern, name in PATTERNS:
+            value = re.sub(pattern, name, value)
+        return value
+    if isinstance(value, dict):
+        return {k: _scrub(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_scrub(v) for v in value]
+    return value
+
+
 def side_by_side(problem, swift, work, repeats, threads):
     scene_name, resolution = PROBLEMS[problem]
     scene = get_scene(scene_name)
@@ -418,10 +451,18 @@ def main(argv=None):
     for problem in args.problems:
         record = side_by_side(problem, args.swift.resolve(), args.work.resolve(), args.repeats,
                               args.threads)
+        record = portable(record, ((str(args.work.resolve()), "WORK"),
+                                   (str(args.swift.resolve().parent), "SWIFT_BUILD"),
+                                   (sys.executable, "python")))
         write_json(args.out / f"side_by_side_{problem}.json", record)
         print(markdown([record]), flush=True)
-    records = [json.loads(path.read_text())
-               for path in sorted(args.out.glob("side_by_side_*.json"), key=_problem_order)]
+    records = []
+    for path in sorted(args.out.glob("side_by_side_*.json"), key=_problem_order):
+        record = json.loads(path.read_text())
+        if _scrub(record) != record:  # an older record's machine paths
+            record = _scrub(record)
+            write_json(path, record)
+        records.append(record)
     write_atomic(args.out / "side_by_side.md", markdown(records))
     print(f"wrote {args.out / 'side_by_side.md'}")
 
