@@ -316,7 +316,9 @@ def headline_errors(record, code):
     errors = record["best"][code]["errors"]
     out = {}
     for name in HEADLINE[record["scene"]]:
-        matches = [k for k in errors if k == name or k.startswith(name)]
+        # the scene's row names may carry a suffix ("... vs SWIFT at 64") or a "binned" prefix
+        matches = [k for k in errors if k == name or k.startswith(name)
+                   or (k.startswith("binned " + name) and ":" not in k)]
         out[name] = errors[matches[0]] if matches else float("nan")
     return out
 
