@@ -233,18 +233,26 @@ def warm_up(scenes, work, threads):
         print(f"warm-up {scene_name} (untimed): {record['wall_s']:.1f} s", flush=True)
 
 
+def _map_strings(value, function):
+    """The JSON-like value with ``function`` applied to every string in it."""
+    if isinstance(value, str):
+        return function(value)
+    if isinstance(value, dict):
+        return {k: _map_strings(v, function) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_map_strings(v, function) for v in value]
+    return value
+
+
 def portable(value, replacements):
     """The record with this machine's paths replaced by names (WORK, SWIFT_BUILD, python), so a
     committed result holds no machine paths."""
-    if isinstance(value, str):
+    def replace(text):
         for old, new in replacements:
-            value = value.replace(old, new)
-        return value
-    if isinstance(value, dict):
-        return {k: portable(v, replacements) for k, v in value.items()}
-    if isinstance(value, list):
-        return [portable(v, replacements) for v in value]
-    return value
+            text = text.replace(old, new)
+        return text
+
+    return _map_strings(value, replace)
 
 
 # Machine paths in records written before portable() existed, as patterns
@@ -254,15 +262,12 @@ PATTERNS = ((r"/\S*/bin/python[0-9.]*", "python"), (r"/\S*/tmp-swift/work", "WOR
 
 def _scrub(value):
     """Machine paths of an old record (any python, work and swift-build folders) as names."""
-    if isinstance(value, str):
+    def scrub(text):
         for pattern, name in PATTERNS:
-            value = re.sub(pattern, name, value)
-        return value
-    if isinstance(value, dict):
-        return {k: _scrub(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_scrub(v) for v in value]
-    return value
+            text = re.sub(pattern, name, text)
+        return text
+
+    return _map_strings(value, scrub)
 
 
 def side_by_side(problem, swift, work, repeats, threads):
