@@ -3,14 +3,14 @@
 import numpy as np
 
 from comparisons.drag import cases
-from comparisons.harness.verify import _row
+from comparisons.harness.verify import result_row
 from comparisons.scenes import drag_decelerating, drag_fixed
 from test_drag_tiers import (MACH1, MACH2, MACH3, deceleration, fixed_values, seeded, set5,
                              summary)
 
 
 def as_rows(scene, summaries):
-    rows = [_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
+    rows = [result_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
     return [{**r, "case": "tier"} for r in rows]
 
 

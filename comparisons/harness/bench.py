@@ -18,6 +18,7 @@ cached), and each scene's cheapest point runs once untimed first (numba's cache)
 
 import csv
 import dataclasses
+import io
 import json
 import os
 import time
@@ -25,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import SimpleNamespace
 
-from ..common.jsonio import write_json
+from ..common.jsonio import write_atomic, write_json
 from ..scenes import sedov, sod
 from .registry import get_scene
 from .runner import SceneError, resolve_params, run_scene
@@ -320,12 +321,11 @@ def replot(out):
 
 
 def write_csv(path, rows):
-    temporary = Path(path).with_suffix(".csv.tmp")
-    with open(temporary, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows({k: row[k] for k in COLUMNS} for row in rows)
-    os.replace(temporary, path)
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=COLUMNS)
+    writer.writeheader()
+    writer.writerows({k: row[k] for k in COLUMNS} for row in rows)
+    write_atomic(path, text.getvalue())
 
 
 def read_csv(path):

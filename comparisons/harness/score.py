@@ -308,10 +308,9 @@ def score_snapshots(scene_name, paths, *, resolution=None, time=None, code=None,
 
 def results_table(scene, checks):
     """results.csv's text: verify's columns, one row per check."""
-    from .verify import RESULT_COLUMNS
+    from .verify import result_row, results_csv
 
-    rows = [{"scene": scene.NAME, **{k: c.row()[k] for k in RESULT_COLUMNS[1:]}} for c in checks]
-    return pd.DataFrame(rows, columns=RESULT_COLUMNS).to_csv(index=False)
+    return results_csv([result_row(scene, c) for c in checks])
 
 
 def score(scene_name, paths, out=None, *, overwrite=False, **options):

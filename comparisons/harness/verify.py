@@ -221,7 +221,8 @@ def _finished(case, summary, log):
         f"({summary['wall_s']:.1f} s, {summary['steps']} steps)")
 
 
-def _row(scene, check, default_case=""):
+def result_row(scene, check, default_case=""):
+    """One results.csv row of a check (its case, else ``default_case``)."""
     row = check.row()
     row["case"] = row["case"] or default_case
     return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}}
@@ -292,10 +293,10 @@ def judge(tier, planned, scenes, out, wall):
             summary["overrides"] = case.overrides
             summary["status"] = case.status
             summaries.append(summary)
-            rows += [_row(scene, c, case.name) for c in checks]
+            rows += [result_row(scene, c, case.name) for c in checks]
         runs += summaries
         if summaries and hasattr(scene, "tier_checks"):
-            rows += [_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
+            rows += [result_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
         if summaries and hasattr(scene, "tier_figure"):
             path = scene.tier_figure(summaries, out)
             if path is not None:
@@ -342,6 +343,11 @@ def _bench_section(out):
     return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
 
 
+# the stamp opening each run.log line (outputs.RunFolder.log; that module is run code, hashed)
+LOG_TIME_FORMAT = "%Y-%m-%d %H:%M:%S"
+STAMP_LENGTH = len(datetime(2000, 1, 1).strftime(LOG_TIME_FORMAT))
+
+
 def run_span(runs, out):
     """(first start, last end) of the runs from their run.log time stamps, or None."""
     stamps = []
@@ -353,7 +359,7 @@ def run_span(runs, out):
             continue
         for line in (lines[0], lines[-1]) if lines else ():
             try:
-                stamps.append(datetime.strptime(line[:19], "%Y-%m-%d %H:%M:%S"))
+                stamps.append(datetime.strptime(line[:STAMP_LENGTH], LOG_TIME_FORMAT))
             except ValueError:
                 pass
     return (min(stamps), max(stamps)) if stamps else None
@@ -396,10 +402,14 @@ def provenance_lines(runs, wall, tier=None, scenes=None, span=None):
     return lines
 
 
+def results_csv(rows):
+    """results.csv's text: one row per check in RESULT_COLUMNS (spf verify, spf score)."""
+    return pd.DataFrame(rows, columns=RESULT_COLUMNS).to_csv(index=False)
+
+
 def write(model, out):
     """results.csv, summary.json, report.md and report.html into ``out``."""
-    table = pd.DataFrame(model["rows"], columns=RESULT_COLUMNS)
-    write_atomic(out / "results.csv", table.to_csv(index=False))
+    write_atomic(out / "results.csv", results_csv(model["rows"]))
     judged = [r for r in model["rows"] if r["kind"] != "info"]
     write_atomic(out / "summary.json", dumps(
         {"tier": model["tier"], "provenance": model["provenance"],
