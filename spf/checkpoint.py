@@ -20,9 +20,7 @@ final name, so a kill at any moment leaves the previous checkpoint intact or the
 """
 
 import json
-import os
 import re
-import tempfile
 import time as wallclock
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +29,7 @@ import h5py
 import numpy as np
 
 from . import __version__
+from .atomic import atomic_path
 from .errors import CheckpointError
 from .particles import Particles
 
@@ -127,11 +126,7 @@ def write_checkpoint(path, state_dict, term_dicts, fingerprint, step, time):
     """Write one checkpoint atomically (temporary file, flush, fsync, rename)."""
     from .snapshot import git_revision
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    os.close(handle)
-    try:
+    with atomic_path(path, fsync=True) as temporary:
         with h5py.File(temporary, "w") as f:
             f.attrs["format"] = FORMAT
             f.attrs["format_version"] = FORMAT_VERSION
@@ -142,15 +137,7 @@ def write_checkpoint(path, state_dict, term_dicts, fingerprint, step, time):
             f.attrs["fingerprint"] = canonical(fingerprint)
             _write_tree(f.create_group("state"), state_dict)
             _write_tree(f.create_group("terms"), list(term_dicts))
-        with open(temporary, "rb") as stream:
-            os.fsync(stream.fileno())
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    return path
+    return Path(path)
 
 
 def _open(path):

@@ -16,15 +16,14 @@ Layout (GADGET-2 format 3 / SWIFT conventions, so pynbody, yt and swiftsimio-sty
 """
 
 import json
-import os
 import subprocess
-import tempfile
 from pathlib import Path
 
 import h5py
 import numpy as np
 
 from . import __version__
+from .atomic import atomic_path
 from .particles import PARTICLE_TYPE_COLLISIONLESS, PARTICLE_TYPE_GAS
 from .snapshot_reader import fields_of, read_initial_conditions, read_snapshot  # noqa: F401
 from .units import DIMENSIONLESS
@@ -34,15 +33,22 @@ GAS_FIELDS = {f.dataset: f.attribute for f in fields_of(PARTICLE_TYPE_GAS)}
 COLLISIONLESS_FIELDS = {f.dataset: f.attribute for f in fields_of(PARTICLE_TYPE_COLLISIONLESS)}
 
 
+# Tracked folders of outputs, not code: a run writing into them does not make the tree dirty
+OUTPUT_FOLDERS = ("reports", "benchmarks/results")
+
+
 def git_revision():
-    """The git revision of the spf source tree (with '-dirty' if modified), or 'unknown'."""
+    """The git revision of the spf source tree (with '-dirty' if a tracked file other than the
+    committed outputs of OUTPUT_FOLDERS is modified), or 'unknown'."""
     here = Path(__file__).resolve().parent
     try:
         rev = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=here,
                              capture_output=True, text=True, timeout=5)
         if rev.returncode != 0:
             return "unknown"
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+        outputs = [f":(top,exclude){folder}" for folder in OUTPUT_FOLDERS]
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--",
+                                ":/", *outputs],
                                cwd=here, capture_output=True, text=True, timeout=5)
         return rev.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
     except (OSError, subprocess.SubprocessError):
@@ -71,9 +77,7 @@ def write_snapshot(path, particles, box, time, *, units=DIMENSIONLESS, parameter
     counts = np.zeros(6, dtype=np.uint32)
     counts[0] = int(gas.sum())
     counts[1] = int(collisionless.sum())
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    os.close(handle)
-    try:
+    with atomic_path(path) as temporary:
         with h5py.File(temporary, "w") as f:
             header = f.create_group("Header")
             if box.size is None:
@@ -120,10 +124,4 @@ def write_snapshot(path, particles, box, time, *, units=DIMENSIONLESS, parameter
             info.attrs["git_revision"] = git_revision()
             for key, value in (code or {}).items():
                 info.attrs[key] = _attribute(value)
-        os.chmod(temporary, 0o644)  # world-readable like every other output (mkstemp: 0600)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
     return path

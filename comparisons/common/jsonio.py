@@ -3,11 +3,11 @@ scalars and arrays as plain numbers and lists, and atomic writes (a temporary fi
 
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from spf.atomic import atomic_path
 
 
 def plain(value):
@@ -38,19 +38,9 @@ def dumps(value):
 def write_atomic(path, text):
     """Write text to ``path`` through a temporary file in the same folder and a rename, so a
     kill leaves the previous complete file or none. Files are world-readable (0644)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w") as f:
-            f.write(text)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    return path
+    with atomic_path(path) as temporary:
+        Path(temporary).write_text(text)
+    return Path(path)
 
 
 def write_json(path, value):

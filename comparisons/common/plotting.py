@@ -30,20 +30,10 @@ def stamp_figure(fig, result, specs):
 def save_figure(fig, path, **kwargs):
     """fig.savefig through a temporary file in the same folder and a rename (0644), so a kill
     leaves the previous complete figure or none."""
-    import os
-    import tempfile
     from pathlib import Path
 
-    path = Path(path)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".",
-                                         suffix=path.suffix)
-    os.close(handle)
-    try:
+    from spf.atomic import atomic_path
+
+    with atomic_path(path, suffix=Path(path).suffix) as temporary:
         fig.savefig(temporary, dpi=kwargs.pop("dpi", 110), **kwargs)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    return path
+    return Path(path)

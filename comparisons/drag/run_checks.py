@@ -177,8 +177,10 @@ def run_length_rows(claims, steps, travel_mpc, h_ij_mpc, window_samples, tau_int
             "run length: block length / integrated autocorrelation time of the drag",
             block / tau_int if np.isfinite(tau_int) else float("nan"),
             MIN_BLOCK_OVER_AUTOCORRELATION, "",
-            f"block error biased low by <= 50 %; tau_int = {tau_int:.3g} steps (nan: the "
-            "series is too short to estimate it): comparisons.drag.run_checks"))
+            "block error biased low by <= 50 %; "
+            + (f"tau_int = {tau_int:.3g} steps" if np.isfinite(tau_int)
+               else "tau_int not estimable: the series is too short")
+            + ": comparisons.drag.run_checks"))
     if not claims:
         return [checks.unjudged(row, "this run claims no paper measurement") for row in rows]
     if not remoras_claimed:

@@ -395,10 +395,12 @@ def claims(summaries, rows):
         judged = [r for f in FIELDS for r in l1[f] if r["kind"] != "info"]
         figure, caption = figure_of(summaries, case)
         resolution = s["parameters"]["resolution"] if "parameters" in s else case
+        # two cases share a resolution in the full tier: name the configuration in the title
+        configuration = " (peer configuration)" if "peer configuration" in case else ""
         if judged:
             peer = peer_l1(resolution)[0]["minimal"]
             out.append(from_rows(
-                VERIFICATION, f"Sod, resolution {resolution}: L1 of rho, v_x, P no worse than "
+                VERIFICATION, f"Sod, resolution {resolution}{configuration}: L1 of rho, v_x, P no worse than "
                 "SWIFT's (peer rule)", judged, NAME,
                 reference="SWIFT minimal: " + ", ".join(f"{f} {peer[f]:.3g}" for f in FIELDS)
                 + " (same resolution; allowance: the spread of SWIFT's two schemes)",
