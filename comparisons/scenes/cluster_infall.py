@@ -208,17 +208,13 @@ PAPER_CASES = {
     "high gas": {**HIGH, "species": "gas"},
     "high mixed": {**HIGH, "species": "mixed"},
 }
-# The high-resolution runs to 1 Gyr do not fit the full tier's budget on 2 cores (measured:
-# findings.discussion states the cost); the full tier follows the high-resolution gas-only
-# clump, the one the resolution finding needs, for its first HIGH_PARTIAL_GYR, and compares the
-# two resolutions over that time. PAPER_CASES are all seven at the paper's 1 Gyr.
-HIGH_PARTIAL_GYR = 0.2
+# The full tier runs the paper's seven to 1 Gyr (about 20 min per high-resolution run on one
+# core after a 16 min relaxation of the 200,000-particle halo that the three share: measured at
+# edefe59 by the 0.2 Gyr run this tier used to make instead)
 TIERS = {
     "quick": {"smoke": {"n_halo": 1000, "n_clump": 10, "species": "mixed",
                         "duration_gyr": 0.02, "relax_time_gyr": 0.02, "clump_relax_gyr": 1.0}},
-    "full": {**{k: v for k, v in PAPER_CASES.items() if k.startswith("low")},
-             "high gas (first 0.2 Gyr)": {**PAPER_CASES["high gas"],
-                                          "duration_gyr": HIGH_PARTIAL_GYR}},
+    "full": dict(PAPER_CASES),
 }
 
 
