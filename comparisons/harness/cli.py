@@ -354,13 +354,7 @@ def build_parser():
     p.add_argument("--scene", required=True, help="scene name (see 'spf scenes')")
     p.add_argument("--variants", nargs="+", metavar="NAME",
                    help="symmetrisations to run (default: all four)")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scene parameter for every variant (repeatable)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
-    p.add_argument("--overwrite", action="store_true",
-                   help="clear an output folder that holds another comparison's files first")
-    p.add_argument("--force", action="store_true",
-                   help="run even if the estimated cost of a variant exceeds the limits")
+    _comparison_options(p, "variant")
     p.set_defaults(func=_compare)
     p = command("compare", help="run one scene over a grid of parameter values",
                 description="Run SCENE at every point of the grid the --vary axes span (their "
@@ -371,13 +365,7 @@ def build_parser():
     p.add_argument("--vary", action="append", metavar="KEY=V1,V2,...",
                    help="an axis of the grid (repeatable); KEY1,KEY2=V1,V2 varies the keys "
                         "together, e.g. --vary glass_seed,clump_seed=0,1,2")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scene parameter at every point (repeatable)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
-    p.add_argument("--overwrite", action="store_true",
-                   help="clear an output folder that holds another comparison's files first")
-    p.add_argument("--force", action="store_true",
-                   help="run even if the estimated cost of a point exceeds the limits")
+    _comparison_options(p, "point")
     p.set_defaults(func=_compare_grid)
     p = command("benchmark", help="time the engine's neighbour, density and force loops",
                 description="Time the neighbour search, density and force loops on a "
@@ -454,6 +442,18 @@ class _PipeSafe:
 def _first_line(error):
     text = str(error).strip()
     return text.splitlines()[0] if text else type(error).__name__
+
+
+
+def _comparison_options(p, unit):
+    """The options 'compare' and 'compare-symmetrisation' share (unit: what one run is)."""
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help=f"override a scene parameter for every {unit} (repeatable)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="clear an output folder that holds another comparison's files first")
+    p.add_argument("--force", action="store_true",
+                   help=f"run even if the estimated cost of a {unit} exceeds the limits")
 
 
 def main(argv=None):
