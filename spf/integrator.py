@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
+from . import individual
 from .checkpoint import Checkpointing, read_checkpoint
 from .errors import NumericalBreakdown
 from .particles import Box, Particles, wrap_positions
@@ -43,6 +44,7 @@ DT_COLLAPSE_FRACTION = 1e-12
 # Land exactly on the output time; stretch a step by at most this factor rather than take a
 # sliver after it.
 LANDING_STRETCH = 1e-6
+TIME_STEPPING = ("global", "individual")  # run(time_steps=...): hydra's one step, or bins
 
 
 @dataclass
@@ -69,6 +71,14 @@ class State:
     dt_limiter: list = field(default_factory=list)
     wall_s: float = 0.0
     initial_energy: float = None  # K + U at t = 0 of an energy-conserving run, else None
+    particle_updates: int = 0  # force evaluations of one particle, summed over the steps
+    # individual time steps (spf.individual): the time line's scalars (segment start, end and
+    # length, the current tick, what set the last steps; the per-particle bins live in
+    # per_particle), the count of woken particles, and whether every particle is at `time`
+    time_bins: dict = field(default_factory=dict)
+    woken: int = 0
+    synchronised: bool = True
+    active: np.ndarray = None  # the particles a force evaluation is for (None: all); transient
 
     def state_dict(self):
         """Plain data (arrays, scalars, Particles) for spf.checkpoint; copies nothing."""
@@ -83,7 +93,10 @@ class State:
                 "next_output": int(self.next_output), "output_count": int(self.output_count),
                 "dt_history": np.array(self.dt_history, dtype=np.float64),
                 "dt_limiter": np.array(self.dt_limiter, dtype="S"), "wall_s": float(self.wall_s),
-                "initial_energy": self.initial_energy}
+                "initial_energy": self.initial_energy,
+                "particle_updates": int(self.particle_updates),
+                "time_bins": dict(self.time_bins), "woken": int(self.woken),
+                "synchronised": bool(self.synchronised)}
 
     @classmethod
     def from_state_dict(cls, d):
@@ -97,7 +110,10 @@ class State:
                    neighbour_pairs=d["neighbour_pairs"], next_output=d["next_output"],
                    output_count=d["output_count"], dt_history=[float(x) for x in d["dt_history"]],
                    dt_limiter=[x.decode() for x in d["dt_limiter"]], wall_s=d["wall_s"],
-                   initial_energy=d.get("initial_energy"))
+                   initial_energy=d.get("initial_energy"),
+                   particle_updates=int(d.get("particle_updates", 0)),
+                   time_bins=dict(d.get("time_bins") or {}), woken=int(d.get("woken", 0)),
+                   synchronised=bool(d.get("synchronised", True)))
 
 
 @dataclass
@@ -149,6 +165,9 @@ class RunResult:
     dt_limiter: np.ndarray = None
     checkpoints_written: int = 0
     resumed_from_step: int = None
+    particle_updates: int = 0  # force evaluations of one particle (N per global step)
+    time_steps: str = "global"
+    woken: int = 0  # particles whose steps the wake-up cut short (individual steps)
 
 
 def output_schedule(t_end, output_times):
@@ -160,8 +179,13 @@ def output_schedule(t_end, output_times):
 def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
         acceleration_factor=ACCELERATION_FACTOR, dt_max=np.inf, max_steps=MAX_STEPS,
         reorder_every=20, progress=None, description="spf", n_steps=None, checkpoint=None,
-        resume=None, fingerprint=None):
+        resume=None, fingerprint=None, time_steps="global"):
     """Integrate ``particles`` to ``t_end`` with the given physics specs.
+
+    time_steps: "global" (one step for all particles, the minimum of every particle's limits:
+        hydra's, the default) or "individual" (hierarchical power-of-two bins with a limiter,
+        spf.individual; a step is then one substep, and ``RunResult.particle_updates`` counts
+        the force evaluations).
 
     n_steps: stop after exactly this many steps (at whatever time that is) instead of at t_end.
     on_output(state) is called at t = 0, at each of ``output_times`` and at t_end (each once);
@@ -182,20 +206,30 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
     if not acceleration_factor > 0.0:
         raise ValueError(f"acceleration_factor must be > 0 (inf switches the limit off), "
                          f"got {acceleration_factor!r}")
+    if time_steps not in TIME_STEPPING:
+        raise ValueError(f"unknown time_steps {time_steps!r}; valid: {', '.join(TIME_STEPPING)}")
+    individual_steps = time_steps == "individual"
     outputs = output_schedule(t_end, output_times)
     fingerprint = {"physics": [repr(spec) for spec in physics], "t_end": float(t_end),
                    "outputs": outputs, "acceleration_factor": float(acceleration_factor),
                    "dt_max": float(dt_max), "reorder_every": reorder_every, "n_steps": n_steps,
                    "n_particles": particles.n, "box": [box.size, box.periodic],
+                   # (global runs leave it out, so that their earlier checkpoints still match)
+                   **({"time_steps": time_steps} if individual_steps else {}),
                    **(fingerprint or {})}
     resumed_from = None
     if resume is None:
         state, terms = _start(particles, box, physics)
+        _check_individual(terms, individual_steps)
+        if individual_steps:
+            individual.start(state, terms, acceleration_factor, dt_max, outputs[-1]
+                             if outputs else t_end)
         if on_output is not None:
             on_output(state)
         state.output_count += 1
     else:
         state, terms = _resume(resume, physics, fingerprint)
+        _check_individual(terms, individual_steps)
         resumed_from = state.step
 
     show = sys.stderr.isatty() if progress is None else progress
@@ -212,13 +246,19 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
                 f"of t_end = {t_end:.6g}{last}", quantity="step budget", step=state.step,
                 time=float(state.time))
         target = outputs[state.next_output]
-        dt, limiter = _timestep(state, terms.forces, acceleration_factor, dt_max, outputs[-1])
-        landing = state.time + dt * (1.0 + LANDING_STRETCH) >= target
-        if landing:
-            dt, limiter = target - state.time, "output"
-        _step(state, terms, dt)
-        if landing:
-            state.time = target
+        if individual_steps:
+            dt, limiter, landing = individual.substep(state, terms, outputs, acceleration_factor,
+                                                      dt_max, outputs[-1])
+        else:
+            dt, limiter = _timestep(state, terms.forces, acceleration_factor, dt_max,
+                                    outputs[-1])
+            landing = state.time + dt * (1.0 + LANDING_STRETCH) >= target
+            if landing:
+                dt, limiter = target - state.time, "output"
+            _step(state, terms, dt)
+            state.particle_updates += state.particles.n
+            if landing:
+                state.time = target
         state.dt_history.append(dt)
         state.dt_limiter.append(limiter)
         check_state(state)  # before anything records or writes the new state
@@ -251,7 +291,14 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
                      dt_history=np.array(state.dt_history), neighbour_pairs=state.neighbour_pairs,
                      dt_limiter=np.array(state.dt_limiter),
                      checkpoints_written=checkpoint.written if checkpoint is not None else 0,
-                     resumed_from_step=resumed_from)
+                     resumed_from_step=resumed_from, particle_updates=state.particle_updates,
+                     time_steps=time_steps, woken=state.woken)
+
+
+def _check_individual(terms, individual_steps):
+    problem = individual.unsupported(terms) if individual_steps else None
+    if problem is not None:
+        raise ValueError(f"time_steps='individual': {problem}")
 
 
 def _start(particles, box, physics):

@@ -16,6 +16,7 @@ from . import physics
 from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
+from .hydro_active import subset_forces
 from .kernels import kernel_id
 from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
 from .symmetrisation import symmetrisation_id
@@ -103,6 +104,9 @@ class HydroTerm:
         return offsets, index
 
     def add_forces(self, state, velocity, internal_energy):
+        if state.active is not None:  # individual time steps: the active particles only
+            subset_forces(self, state, velocity, internal_energy, state.active)
+            return
         spec = self.spec
         p = state.particles
         if not self.first:
@@ -124,6 +128,8 @@ class HydroTerm:
         factors = (grad_h_factors(h, p.density, density_dh) if density_dh is not None
                    else None)
         state.per_particle["n_neigh"] = n_neigh
+        if factors is not None:  # what an inactive neighbour keeps (spf.hydro_active)
+            state.per_particle["grad_h_factor"] = factors
         gamma = spec.gamma
         p.pressure = (gamma - 1.0) * p.density * internal_energy
         sound_speed = np.sqrt(gamma * (gamma - 1.0) * internal_energy)
@@ -134,6 +140,7 @@ class HydroTerm:
                                      lengths, self.symmetrisation, self.kernel,
                                      divergence, curl, p.group, spec.tc92_group)
             balsara = balsara_factor(divergence, curl, sound_speed, h)
+            state.per_particle["balsara"] = balsara
         else:
             balsara = None
         acceleration = np.empty((p.n, 3))
@@ -154,6 +161,23 @@ class HydroTerm:
         state.per_particle["signal_speed"] = signal_speed
         state.per_particle["hydro_dudt"] = dudt
         state.neighbour_pairs = int(offsets[-1])
+
+    def particle_timestep_limits(self, state, which):
+        """{criterion: dt per particle of ``which``}: as ``timestep_limits`` (inf where u
+        does not fall), for individual time steps."""
+        p = state.particles
+        limits = {"courant": self.spec.courant * (p.smoothing_length[which]
+                                                  / state.per_particle["signal_speed"][which])}
+        if self.spec.adiabatic:
+            dudt = state.per_particle["hydro_dudt"][which]
+            with np.errstate(divide="ignore"):
+                ratio = np.where(dudt < 0.0, p.internal_energy[which] / -dudt, np.inf)
+            limits["energy"] = self.spec.energy_factor * ratio
+        return limits
+
+    def neighbours(self, state):
+        """The pair list (offsets, index) valid at the current positions (for the limiter)."""
+        return self._pair_list(state)
 
     def timestep_limits(self, state):
         """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,
@@ -248,9 +272,13 @@ class GroupRepulsionTerm:
 
 
 class ConstantVelocityTerm:
-    """Shift a group's velocities so that its centre of mass moves at the given velocity."""
+    """Shift a group's velocities so that its centre of mass moves at the given velocity.
+
+    With individual time steps the group steps as one (spf.individual: its members share one
+    bin), so that the constraint always acts on velocities of one time."""
 
     role = CONSTRAINT
+    individual_steps = True
 
     def __init__(self, spec, state):
         self.spec = spec
@@ -276,6 +304,8 @@ class DampingTerm:
     """v <- v exp(-dt/timescale) per half-kick (exact integration of dv/dt = -v/timescale)."""
 
     role = CONSTRAINT
+    # one factor exp(-dt/2 timescale) per kick for every damped particle: a kick of one step
+    individual_steps = False
 
     def __init__(self, spec, state):
         self.spec = spec
@@ -326,7 +356,8 @@ class GroupForceMeasurement:
 
 
 class ConservationMeasurement:
-    """Total momentum (with the constraint impulse), kinetic and thermal energy, each step."""
+    """Total momentum (with the constraint impulse), kinetic and thermal energy, each step at
+    which every particle is at the same time (each step of a global-step run)."""
 
     role = MEASUREMENT
 
@@ -335,6 +366,10 @@ class ConservationMeasurement:
         self.rows = []
 
     def record(self, state):
+        if not state.synchronised:
+            # individual time steps: mid-step particles hold half-step velocities; the totals
+            # mean what they say only when every particle is at the same time
+            return
         p = state.particles
         momentum = (p.mass[:, None] * p.velocity).sum(axis=0)
         kinetic = 0.5 * float(np.sum(p.mass * np.einsum("ij,ij->i", p.velocity, p.velocity)))

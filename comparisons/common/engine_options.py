@@ -5,7 +5,8 @@ so the options, their defaults and their validation live in one place. The step 
 (courant, energy_factor: spf.physics.Hydro; acceleration_factor: spf.integrator.run) are
 options too; the runner passes ``step_options(p)`` to the integrator for any scene whose Params
 has them, and records them in params.json. ``courant_only`` switches the energy and
-acceleration limits off (the stress tier's Courant sweep).
+acceleration limits off (the stress tier's Courant sweep); ``time_steps`` picks the global step
+or individual time steps (spf.integrator.run).
 """
 
 import math
@@ -13,7 +14,7 @@ import math
 from dataclasses import dataclass
 
 from spf.density import SMOOTHING_MODES
-from spf.integrator import ACCELERATION_FACTOR
+from spf.integrator import ACCELERATION_FACTOR, TIME_STEPPING
 from spf.hydro import EQUATIONS
 from spf.kernels import KERNELS
 from spf.physics import Hydro
@@ -47,6 +48,9 @@ class HydroOptions:
                                            "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     courant_only: bool = parameter(False, "the Courant factor alone sets the step (energy and "
                                    "acceleration limits off; the stress tier's sweep)")
+    time_steps: str = parameter("global", "global: one step for all particles (hydra's); "
+                                "individual: power-of-two time bins with a limiter (SWIFT's "
+                                "kind; spf.individual)", choices=TIME_STEPPING)
 
 
 def hydro_spec(p, **extra):
@@ -59,7 +63,10 @@ def hydro_spec(p, **extra):
 
 def step_options(p):
     """The spf.integrator.run keywords a scene's parameters set (empty if it has none)."""
-    if not hasattr(p, "acceleration_factor"):
-        return {}
-    return {"acceleration_factor": math.inf if getattr(p, "courant_only", False)
-            else float(p.acceleration_factor)}
+    options = {}
+    if hasattr(p, "acceleration_factor"):
+        options["acceleration_factor"] = (math.inf if getattr(p, "courant_only", False)
+                                          else float(p.acceleration_factor))
+    if hasattr(p, "time_steps"):
+        options["time_steps"] = p.time_steps
+    return options

@@ -1,0 +1,113 @@
+"""SPH density and forces for a subset of active particles (individual time steps).
+
+With individual time steps (spf.individual) only the particles ending a step need new forces.
+Their density, h and forces are computed exactly as the global step computes them, from the
+current positions of all particles and the predicted velocities and internal energies of all
+(v_j + a_j (t - t_mid,j), u_j + (du/dt)_j (t - t_mid,j), the KDK predictor at each
+neighbour's own point in its step). What an inactive neighbour carries from its last force
+evaluation, and why:
+- its density rho_j, smoothing length h_j (hydra's h is updated once per step of the particle
+  from its previous neighbour count, so it is lagged by design), grad-h factor and Balsara
+  factor are *kept*: a particle is inactive only while its own step, set by its signal speed,
+  holds; the limiter and the wake-up make any particle whose neighbourhood changes fast active.
+  A prediction by the continuity equation (d ln rho/dt = -div v, as GADGET-2 and SWIFT drift
+  it) would need div v from an extra pair loop or a changed density loop; the measured
+  agreement with the global step (benchmarks/results/individual_time_steps.md) is the test of
+  this choice;
+- its pressure P_j = (gamma - 1) rho_j u_j and sound speed are recomputed from the predicted u_j
+  (a cheap O(N) pass), so that an inactive particle being heated still pushes with its
+  predicted pressure.
+
+The loops (spf.density, spf.hydro) are the global step's, unchanged: they run over a pair list
+in which only the active particles have pairs (``subset_pairs``), into scratch arrays whose
+active rows are kept; the inactive rows they produce (a bare self-density, zero forces) are
+discarded. benchmarks/active_subset.py measured this against an active index inside the loops.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
+                      velocity_divergence_curl)
+from .hydro import balsara_factor, hydro_forces
+from .neighbours import kernel_lengths
+
+
+@njit(cache=True, parallel=True)
+def subset_pairs(offsets, index, active):
+    """(offsets, index) of the pair list restricted to the rows of ``active`` (others empty)."""
+    n = offsets.shape[0] - 1
+    sub_offsets = np.zeros(n + 1, dtype=np.int64)
+    for a in range(active.shape[0]):
+        i = active[a]
+        sub_offsets[i + 1] = offsets[i + 1] - offsets[i]
+    for i in range(n):
+        sub_offsets[i + 1] += sub_offsets[i]
+    sub_index = np.empty(sub_offsets[n], dtype=np.int64)
+    for a in prange(active.shape[0]):
+        i = active[a]
+        start = sub_offsets[i]
+        for k in range(offsets[i], offsets[i + 1]):
+            sub_index[start + k - offsets[i]] = index[k]
+    return sub_offsets, sub_index
+
+
+def subset_forces(term, state, velocity, internal_energy, active):
+    """HydroTerm.add_forces for the particles ``active`` (sorted indices) only: their h, density
+    and forces into the state's rows of them; see the module docstring for the others."""
+    spec = term.spec
+    p = state.particles
+    per_particle = state.per_particle
+    n = p.n
+    h = p.smoothing_length
+    if spec.smoothing == "hydra":
+        h[active] = hydra_update(h[active], per_particle["n_neigh"][active], spec.n_sph,
+                                 spec.h_min)
+    else:
+        h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min)[active]
+    offsets, index = term._pair_list(state)
+    sub_offsets, sub_index = subset_pairs(offsets, index, active)
+    lengths = kernel_lengths(state.box)
+    density = np.empty(n)
+    n_neigh = np.empty(n)
+    density_dh = np.empty(n) if spec.equations == "grad_h" else None
+    density_sum(p.position, p.mass, h, sub_offsets, sub_index, lengths, term.symmetrisation,
+                term.kernel, density, n_neigh, spec.neighbour_count, spec.density_estimate,
+                density_dh)
+    p.density[active] = density[active]
+    per_particle["n_neigh"][active] = n_neigh[active]
+    factors = None
+    if density_dh is not None:
+        factors = per_particle["grad_h_factor"]
+        factors[active] = grad_h_factors(h[active], p.density[active], density_dh[active])
+    gamma = spec.gamma
+    p.pressure = (gamma - 1.0) * p.density * internal_energy
+    sound_speed = np.sqrt(gamma * (gamma - 1.0) * internal_energy)
+    balsara = None
+    if spec.balsara:
+        divergence = np.empty(n)
+        curl = np.empty(n)
+        velocity_divergence_curl(p.position, velocity, p.mass, p.density, h, sub_offsets,
+                                 sub_index, lengths, term.symmetrisation, term.kernel,
+                                 divergence, curl, p.group, spec.tc92_group)
+        balsara = per_particle["balsara"]
+        balsara[active] = balsara_factor(divergence[active], curl[active], sound_speed[active],
+                                         h[active])
+    acceleration = np.empty((n, 3))
+    dudt = np.empty(n)
+    signal_speed = np.empty(n)
+    viscous = np.empty((n, 3)) if spec.split_viscosity else np.empty((0, 3))
+    hydro_forces(p.position, velocity, p.mass, h, p.density, p.pressure, sound_speed, balsara,
+                 sub_offsets, sub_index, lengths, term.symmetrisation, term.kernel, spec.alpha,
+                 spec.beta, spec.eta2, acceleration, dudt, signal_speed, viscous,
+                 spec.split_viscosity, spec.viscosity_density, p.group, spec.tc92_group, factors)
+    state.acceleration[active] += acceleration[active]
+    if spec.adiabatic:
+        state.dudt[active] += dudt[active]
+    per_particle["hydro_acceleration"][active] = acceleration[active]
+    if spec.split_viscosity:
+        per_particle["viscous_acceleration"][active] = viscous[active]
+    per_particle["signal_speed"][active] = signal_speed[active]
+    per_particle["hydro_dudt"][active] = dudt[active]
+    state.neighbour_pairs = int(offsets[-1])
+    return int(sub_offsets[-1])
