@@ -53,8 +53,9 @@ NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 
 # residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
 # The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
 # new Hydro option into the drag suite is a DragParams field plus its name here.
-ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta", "courant",
-                  "energy_factor", "neighbour_count", "density_estimate", "viscosity_density")
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta",
+                  "neighbour_count", "density_estimate", "viscosity_density", "courant",
+                  "energy_factor")
 TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
 
 
@@ -94,14 +95,6 @@ class DragParams:
     alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
     beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
     smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
-    # step controls (comparisons.common.engine_options); acceleration_factor reaches the
-    # integrator through the runner's step_options
-    courant: float = parameter(Hydro.courant, "Courant factor: dt <= courant h_i / v_sig,i",
-                               above=0.0)
-    energy_factor: float = parameter(Hydro.energy_factor, "energy limit: dt <= energy_factor "
-                                     "u_i / |du_i/dt| where u falls", above=0.0)
-    acceleration_factor: float = parameter(ACCELERATION_FACTOR, "acceleration limit: dt <= "
-                                           "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     # The engine's choices the paper does not state (spf.physics.Hydro; docs/design.md), at
     # spf's original settings; the ablation tier varies them
     neighbour_count: str = parameter("support", "N_neigh of the h update: particles within 2 h_i "
@@ -115,6 +108,14 @@ class DragParams:
     tc92_pairs: str = parameter("all", "where the kernel's Thomas & Couchman gradient applies: "
                                 "every pair, pairs within the clump, or none (plain M4; the "
                                 "clump is still relaxed with it)", choices=TC92_PAIRS)
+    # step controls (comparisons.common.engine_options); acceleration_factor reaches the
+    # integrator through the runner's step_options
+    courant: float = parameter(Hydro.courant, "Courant factor: dt <= courant h_i / v_sig,i",
+                               above=0.0)
+    energy_factor: float = parameter(Hydro.energy_factor, "energy limit: dt <= energy_factor "
+                                     "u_i / |du_i/dt| where u falls", above=0.0)
+    acceleration_factor: float = parameter(ACCELERATION_FACTOR, "acceleration limit: dt <= "
+                                           "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     glass_seed: int = parameter(0, "random seed of the hot glass", minimum=0)
     clump_seed: int = parameter(0, "random seed of the clump", minimum=0)
     # clump centre at x = start_fraction * L

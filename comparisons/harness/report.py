@@ -11,6 +11,7 @@ Cells that do not apply are empty, never "nan"; numbers carry the precision thei
 import base64
 import html
 import io
+import math
 import os
 from pathlib import Path
 
@@ -35,6 +36,9 @@ def _verdict_text(verdict):
     return f"**{verdict}**" if verdict == "FAIL" else verdict
 
 
+HEADLINE_FAILURES_NAMED = 3  # more failing claims than this are named in the table, not here
+
+
 def headline(claims, judged_rows):
     """One generated paragraph: how many claims of each section hold, which do not."""
     sentences = []
@@ -45,8 +49,10 @@ def headline(claims, judged_rows):
         failed = [c.title for c in group if c.verdict == "FAIL"]
         passed = len(group) - len(failed)
         text = f"{passed} of {len(group)} {noun} hold"
-        if failed:
+        if 0 < len(failed) <= HEADLINE_FAILURES_NAMED:
             text += " (not: " + "; ".join(failed) + ")"
+        elif failed:
+            text += f" ({len(failed)} do not: marked FAIL in the table below)"
         sentences.append(text)
     n_pass = sum(r["passed"] is True for r in judged_rows)
     sentences.append(f"{n_pass} of {len(judged_rows)} checks pass")
@@ -98,6 +104,8 @@ def markdown(model):
     section = cross_code.markdown(model.get("cross_code", []))  # harness/cross_code.py
     if section:
         out += [section]
+    if model.get("bench"):  # spf bench's stored timings beside the report (harness/bench.py)
+        out += [model["bench"]]
     if claims:
         out += ["## Evidence", ""]
         for c in claims:
@@ -112,7 +120,7 @@ def markdown(model):
     if alternative:
         out += ['<a id="alternative-reading"></a>', "",
                 "## The alternative reading of the drag law (not counted in the verdicts)", "",
-                model.get("alternative_text", ""), "",
+                alternative_text(), "",
                 table(["case", "comparison", "spf", "paper", "combined error", "apart"],
                       [[r["case"], r["check"].split(": ", 1)[-1],
                         number(r["measured"]), number(r["expected"]), number(r["tolerance"]),
@@ -122,6 +130,12 @@ def markdown(model):
         out += [f'<a id="{anchor("scene", scene)}"></a>', "", f"## {scene}", ""]
         if text:
             out += [text.strip(), ""]
+        shown = {c.figure for c in claims if c.figure}
+        for entry in model.get("figures", []):  # the tier's own figures (tier_figure)
+            if (entry.get("figure_only") and entry["scene"] == scene
+                    and entry["figure"] not in shown):
+                out += [_figure(entry["figure"], f"{scene}: the tier's figure across its "
+                                                 "cases"), ""]
         for markdown_text in model["tables"].get(scene, []):
             out += [markdown_text.strip(), ""]
         scene_judged = [r for r in scene_rows if r["kind"] != "info"]
@@ -142,12 +156,25 @@ def markdown(model):
     return "\n".join(out) + "\n"
 
 
+def alternative_text():
+    """What the alternative-reading rows are, with the two values of a0 from the reference."""
+    from reference.drag import A0_ALTERNATIVE, A0_PRINTED
+
+    return (f"The same measured drags inverted through eq. 1 with a0 = {A0_ALTERNATIVE:g} cm "
+            f"instead of the printed a0 = {A0_PRINTED:g} cm, the primary reading "
+            "(reference/drag.py and docs/design.md give the evidence for each from the "
+            "paper's own numbers). These rows are measured values set beside the paper's, not "
+            "verdicts: no pass count or headline includes them. \"apart\" is |spf - paper| in "
+            "units of the combined error, where the paper gives a value.")
+
+
 def _apart(row):
     """|measured - expected| in units of the combined error (alternative-reading rows)."""
     try:
-        return f"{abs(float(row['measured']) - float(row['expected'])) / float(row['tolerance']):.1f} σ"
+        apart = abs(float(row["measured"]) - float(row["expected"])) / float(row["tolerance"])
     except (TypeError, ValueError, ZeroDivisionError):
         return ""
+    return f"{apart:.1f} σ" if math.isfinite(apart) else ""
 
 
 CSS = ("body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;"

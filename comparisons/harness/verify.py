@@ -22,6 +22,7 @@ import os
 import re
 import time
 from dataclasses import dataclass, field
+from datetime import datetime
 from pathlib import Path
 
 import pandas as pd
@@ -213,12 +214,15 @@ def execute(pending, jobs=1, executor="local", scheduler=None, log=print):
 
 def _finished(case, summary, log):
     case.summary, case.status = summary, "ran"
-    verdict = {True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]]
+    judged = [c for c in summary.get("checks", []) if c.get("kind") != "info"]
+    verdict = ({True: "PASS", False: "FAIL", None: "INFO"}[summary["passed"]] if judged
+               else "INFO (measured values only)")
     log(f"[spf verify] {case.scene.NAME} / {case.name}: {verdict} "
         f"({summary['wall_s']:.1f} s, {summary['steps']} steps)")
 
 
-def _row(scene, check, default_case=""):
+def result_row(scene, check, default_case=""):
+    """One results.csv row of a check (its case, else ``default_case``)."""
     row = check.row()
     row["case"] = row["case"] or default_case
     return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}}
@@ -257,7 +261,10 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
     if not judged:
         message = (f"verify ran no checks: the tier {tier!r} has no cases for "
                    f"{', '.join(s.NAME for s in scenes)}" if not planned else
-                   "verify ran no checks: no case of the tier has a usable result")
+                   "verify ran no checks: no case of the tier has a usable result"
+                   if all(c.summary is None for c in planned) else
+                   "verify ran no checks: its cases measured values only (info rows), none "
+                   "is judged alone")
         return Outcome(NO_CHECKS, out, 0, 0, message, model["runs"])
     ok = passed == len(judged) and not missing
     message = (f"{passed} of {len(judged)} checks passed"
@@ -286,10 +293,10 @@ def judge(tier, planned, scenes, out, wall):
             summary["overrides"] = case.overrides
             summary["status"] = case.status
             summaries.append(summary)
-            rows += [_row(scene, c, case.name) for c in checks]
+            rows += [result_row(scene, c, case.name) for c in checks]
         runs += summaries
         if summaries and hasattr(scene, "tier_checks"):
-            rows += [_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
+            rows += [result_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
         if summaries and hasattr(scene, "tier_figure"):
             path = scene.tier_figure(summaries, out)
             if path is not None:
@@ -306,8 +313,14 @@ def judge(tier, planned, scenes, out, wall):
                 tables.setdefault(scene.NAME, []).append(
                     "Figures of the runs: " + ", ".join(
                         f"[{s['case']}]({s['out_dir']}/{s['figure']})" for s in figures) + ".")
-            made = (scene.claims(summaries, scene_rows) if hasattr(scene, "claims")
+            # a case judged only across its sweep (summary "judged": False) is evidence for the
+            # sweep's tier rows, not a claim of its own
+            judged_runs = [s for s in summaries if s.get("judged", True)]
+            made = (scene.claims(judged_runs, scene_rows) if hasattr(scene, "claims")
                     else default_claims(scene, scene_rows))
+            for claim in made:  # a figure the tier did not draw is not shown
+                if claim.figure and not (out / claim.figure).exists():
+                    claim.figure, claim.caption = None, ""
             claims += made
     not_used = [c for c in planned if c.summary is None]
     if not_used:
@@ -316,12 +329,45 @@ def judge(tier, planned, scenes, out, wall):
     real_runs = [s for s in runs if not s.get("figure_only")]
     return {"tier": tier, "rows": rows, "runs": real_runs, "figures": runs, "claims": claims,
             "discussions": discussions, "tables": tables, "notices": notices,
-            "provenance": provenance_lines(real_runs, wall),
-            "cross_code": cross_code.build(real_runs, rows)}
+            "provenance": provenance_lines(real_runs, wall, tier, scenes,
+                                           run_span(real_runs, out)),
+            "cross_code": cross_code.build(real_runs, rows), "bench": _bench_section(out)}
 
 
-def provenance_lines(runs, wall):
-    """Which code made the runs (stated once when they share it), what the tier cost."""
+def _bench_section(out):
+    """The report's run-time-against-error section when ``spf bench --out OUT/bench`` stored
+    its results beside this report (timings only: no verdict depends on them)."""
+    from .bench_figures import bench_section
+
+    bench_dir = Path(out) / "bench"
+    return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
+
+
+# the stamp opening each run.log line (outputs.RunFolder.log; that module is run code, hashed)
+LOG_TIME_FORMAT = "%Y-%m-%d %H:%M:%S"
+STAMP_LENGTH = len(datetime(2000, 1, 1).strftime(LOG_TIME_FORMAT))
+
+
+def run_span(runs, out):
+    """(first start, last end) of the runs from their run.log time stamps, or None."""
+    stamps = []
+    for s in runs:
+        log_path = Path(out) / s.get("out_dir", "") / "run.log"
+        try:
+            lines = [line for line in log_path.read_text().splitlines() if line.strip()]
+        except OSError:
+            continue
+        for line in (lines[0], lines[-1]) if lines else ():
+            try:
+                stamps.append(datetime.strptime(line[:STAMP_LENGTH], LOG_TIME_FORMAT))
+            except ValueError:
+                pass
+    return (min(stamps), max(stamps)) if stamps else None
+
+
+def provenance_lines(runs, wall, tier=None, scenes=None, span=None):
+    """Which code made the runs (stated once when they share it), what the tier cost, and the
+    tier's scenes this report leaves out (``--only``)."""
     revisions = sorted({s.get("revision") or s.get("git_revision", "unknown") for s in runs})
     unclean = sum(1 for s in runs if s.get("clean") is not True)
     hashes = {}
@@ -340,14 +386,30 @@ def provenance_lines(runs, wall):
         lines.append(f"run time of the tier: {total:.0f} s ({total / 3600:.2f} h), the sum of "
                      f"each run's wall time on {os.cpu_count()} cores; this invocation "
                      f"{wall:.1f} s")
+    if span is not None:
+        first, last = span
+        elapsed = (last - first).total_seconds()
+        lines.append(f"the runs took place from {first:%Y-%m-%d %H:%M} to {last:%Y-%m-%d %H:%M} "
+                     f"(run.log time stamps): {elapsed:.0f} s ({elapsed / 3600:.2f} h) end to end")
+    if scenes is not None and tier is not None:
+        chosen = {scene.NAME for scene in scenes}
+        left_out = [name for name in scene_names()
+                    if name not in chosen and cases(get_scene(name), tier)]
+        if left_out:
+            lines.append(f"scenes of the {tier} tier not in this report (`--only`): "
+                         + ", ".join(left_out))
     lines.append(f"report built by revision `{revision()}`")
     return lines
 
 
+def results_csv(rows):
+    """results.csv's text: one row per check in RESULT_COLUMNS (spf verify, spf score)."""
+    return pd.DataFrame(rows, columns=RESULT_COLUMNS).to_csv(index=False)
+
+
 def write(model, out):
     """results.csv, summary.json, report.md and report.html into ``out``."""
-    table = pd.DataFrame(model["rows"], columns=RESULT_COLUMNS)
-    write_atomic(out / "results.csv", table.to_csv(index=False))
+    write_atomic(out / "results.csv", results_csv(model["rows"]))
     judged = [r for r in model["rows"] if r["kind"] != "info"]
     write_atomic(out / "summary.json", dumps(
         {"tier": model["tier"], "provenance": model["provenance"],
