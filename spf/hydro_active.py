@@ -11,9 +11,9 @@ evaluation, and why:
   factor are *kept*: a particle is inactive only while its own step, set by its signal speed,
   holds; the limiter and the wake-up make any particle whose neighbourhood changes fast active.
   A prediction by the continuity equation (d ln rho/dt = -div v, as GADGET-2 and SWIFT drift
-  it) would need div v from an extra pair loop or a changed density loop; the measured
-  agreement with the global step (benchmarks/results/individual_time_steps.md) is the test of
-  this choice;
+  it) would need div v from an extra pair loop or a changed density loop; the agreement of
+  Sod's and Sedov's errors with the global step's (tests/test_individual_steps.py) is the test
+  of this choice;
 - its pressure P_j = (gamma - 1) rho_j u_j and sound speed are recomputed from the predicted u_j
   (a cheap O(N) pass), so that an inactive particle being heated still pushes with its
   predicted pressure.
@@ -21,7 +21,8 @@ evaluation, and why:
 The loops (spf.density, spf.hydro) are the global step's, unchanged: they run over a pair list
 in which only the active particles have pairs (``subset_pairs``), into scratch arrays whose
 active rows are kept; the inactive rows they produce (a bare self-density, zero forces) are
-discarded. benchmarks/active_subset.py measured this against an active index inside the loops.
+discarded: O(N) per substep on top of the active particles' pairs, which keeps one copy of
+each loop. Gas-only runs (spf.individual refuses collisionless particles).
 """
 
 import numpy as np
@@ -65,7 +66,7 @@ def subset_forces(term, state, velocity, internal_energy, active):
                                  spec.h_min)
     else:
         h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min)[active]
-    offsets, index = term._pair_list(state)
+    offsets, index = term._pair_list(state, p.position, h)
     sub_offsets, sub_index = subset_pairs(offsets, index, active)
     lengths = kernel_lengths(state.box)
     density = np.empty(n)

@@ -25,6 +25,7 @@ the active particles per substep here.
 import numpy as np
 
 from .errors import NumericalBreakdown
+from .neighbours import kernel_lengths
 from .particles import wrap_positions
 from .time_bins import (LIMITER_BINS, LIMITER_FACTOR, MAX_BIN, alignment_cap, bins_from_limits,
                         floor_log2, limited_bins, step_length, synchronise_groups, wake_ups)
@@ -38,7 +39,14 @@ def unsupported(terms):
     for term in terms.constraints:
         if not getattr(term, "individual_steps", False):
             return (f"the constraint {type(term.spec).__name__} acts through every kick with "
-                    "one step for all particles; use time_steps='global'")
+                    "one step for all particles; use time_stepping='global'")
+    for term in terms.forces:
+        gas = getattr(term, "gas", None)
+        if gas is not None and not gas.all_gas:
+            # spf.hydro_active works on whole-particle arrays; a gas subset is not wired in
+            return ("the active-subset hydro (spf.hydro_active) supports gas-only runs; this "
+                    f"run has {gas.n - gas.n_gas} collisionless particles; use "
+                    "time_stepping='global'")
     return None
 
 
@@ -201,9 +209,17 @@ def _kick(state, terms, which, mask):
 
 def _active_forces(state, forces, velocity, internal_energy, active):
     """Forces of the active particles into their rows of the state's accelerations and du/dt;
-    the other rows keep the values of their last evaluation (those their kicks use)."""
+    the other rows keep the values of their last evaluation (those their kicks use), and so do
+    the per-particle arrays a term replaces whole (gravity's acceleration, say). When every
+    particle is active this is the global step's force evaluation, unchanged."""
     n = state.particles.n
+    if active.size == n:
+        state.acceleration, state.dudt = np.zeros((n, 3)), np.zeros(n)
+        for term in forces:
+            term.add_forces(state, velocity, internal_energy)
+        return
     kept_acceleration, kept_dudt = state.acceleration, state.dudt
+    kept = dict(state.per_particle)
     state.acceleration, state.dudt = np.zeros((n, 3)), np.zeros(n)
     state.active = active
     try:
@@ -215,6 +231,11 @@ def _active_forces(state, forces, velocity, internal_energy, active):
         state.acceleration, state.dudt = kept_acceleration, kept_dudt
     kept_acceleration[active] = fresh_acceleration[active]
     kept_dudt[active] = fresh_dudt[active]
+    for key, fresh in state.per_particle.items():
+        old = kept.get(key)
+        if old is not None and fresh is not old and np.shape(fresh) == np.shape(old):
+            old[active] = fresh[active]  # a term wrote every row: keep the inactive ones
+            state.per_particle[key] = old
 
 
 def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
@@ -224,7 +245,7 @@ def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
     if tb["tick"] == TICKS:
         _start_segment(state, outputs[state.next_output])
     pairs = _neighbours(state, terms.forces)
-    lengths = state.box.lengths if state.box.periodic else np.full(3, np.inf)
+    lengths = kernel_lengths(state.box)
     starting_mask = pp["ti_end"] == tb["tick"]
     starting = np.flatnonzero(starting_mask)
     _assign_bins(state, terms, starting, starting_mask, pairs, lengths)

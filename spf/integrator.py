@@ -44,7 +44,8 @@ DT_COLLAPSE_FRACTION = 1e-12
 # Land exactly on the output time; stretch a step by at most this factor rather than take a
 # sliver after it.
 LANDING_STRETCH = 1e-6
-TIME_STEPPING = ("global", "individual")  # run(time_steps=...): hydra's one step, or bins
+# run(time_stepping=...): hydra's one step for all particles, or power-of-two bins (spf.individual)
+TIME_STEPPING = ("global", "individual")
 
 
 @dataclass
@@ -166,7 +167,7 @@ class RunResult:
     checkpoints_written: int = 0
     resumed_from_step: int = None
     particle_updates: int = 0  # force evaluations of one particle (N per global step)
-    time_steps: str = "global"
+    time_stepping: str = "global"
     woken: int = 0  # particles whose steps the wake-up cut short (individual steps)
 
 
@@ -179,10 +180,10 @@ def output_schedule(t_end, output_times):
 def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
         acceleration_factor=ACCELERATION_FACTOR, dt_max=np.inf, max_steps=MAX_STEPS,
         reorder_every=20, progress=None, description="spf", n_steps=None, checkpoint=None,
-        resume=None, fingerprint=None, time_steps="global"):
+        resume=None, fingerprint=None, time_stepping="global"):
     """Integrate ``particles`` to ``t_end`` with the given physics specs.
 
-    time_steps: "global" (one step for all particles, the minimum of every particle's limits:
+    time_stepping: "global" (one step for all particles, the minimum of every particle's limits:
         hydra's, the default) or "individual" (hierarchical power-of-two bins with a limiter,
         spf.individual; a step is then one substep, and ``RunResult.particle_updates`` counts
         the force evaluations).
@@ -206,16 +207,17 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
     if not acceleration_factor > 0.0:
         raise ValueError(f"acceleration_factor must be > 0 (inf switches the limit off), "
                          f"got {acceleration_factor!r}")
-    if time_steps not in TIME_STEPPING:
-        raise ValueError(f"unknown time_steps {time_steps!r}; valid: {', '.join(TIME_STEPPING)}")
-    individual_steps = time_steps == "individual"
+    if time_stepping not in TIME_STEPPING:
+        raise ValueError(f"unknown time_stepping {time_stepping!r}; valid: "
+                         f"{', '.join(TIME_STEPPING)}")
+    individual_steps = time_stepping == "individual"
     outputs = output_schedule(t_end, output_times)
     fingerprint = {"physics": [repr(spec) for spec in physics], "t_end": float(t_end),
                    "outputs": outputs, "acceleration_factor": float(acceleration_factor),
                    "dt_max": float(dt_max), "reorder_every": reorder_every, "n_steps": n_steps,
                    "n_particles": particles.n, "box": [box.size, box.periodic],
                    # (global runs leave it out, so that their earlier checkpoints still match)
-                   **({"time_steps": time_steps} if individual_steps else {}),
+                   **({"time_stepping": time_stepping} if individual_steps else {}),
                    **(fingerprint or {})}
     resumed_from = None
     if resume is None:
@@ -292,13 +294,13 @@ def run(particles, box, physics, t_end, *, output_times=(), on_output=None,
                      dt_limiter=np.array(state.dt_limiter),
                      checkpoints_written=checkpoint.written if checkpoint is not None else 0,
                      resumed_from_step=resumed_from, particle_updates=state.particle_updates,
-                     time_steps=time_steps, woken=state.woken)
+                     time_stepping=time_stepping, woken=state.woken)
 
 
 def _check_individual(terms, individual_steps):
     problem = individual.unsupported(terms) if individual_steps else None
     if problem is not None:
-        raise ValueError(f"time_steps='individual': {problem}")
+        raise ValueError(f"time_stepping='individual': {problem}")
 
 
 def _start(particles, box, physics):

@@ -184,7 +184,7 @@ class HydroTerm:
 
     def particle_timestep_limits(self, state, which):
         """{criterion: dt per particle of ``which``}: as ``timestep_limits`` (inf where u
-        does not fall), for individual time steps."""
+        does not fall), for individual time steps (gas-only runs: spf.individual)."""
         p = state.particles
         limits = {"courant": self.spec.courant * (p.smoothing_length[which]
                                                   / state.per_particle["signal_speed"][which])}
@@ -196,8 +196,11 @@ class HydroTerm:
         return limits
 
     def neighbours(self, state):
-        """The pair list (offsets, index) valid at the current positions (for the limiter)."""
-        return self._pair_list(state)
+        """The gas's pair list (offsets, index) valid at the current positions and h (for the
+        time-step limiter of spf.individual)."""
+        p = state.particles
+        return self._pair_list(state, self.gas.take(p.position),
+                               self.gas.take(p.smoothing_length))
 
     def timestep_limits(self, state):
         """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,

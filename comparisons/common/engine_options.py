@@ -5,8 +5,8 @@ so the options, their defaults and their validation live in one place. The step 
 (courant, energy_factor: spf.physics.Hydro; acceleration_factor: spf.integrator.run) are
 options too; the runner passes ``step_options(p)`` to the integrator for any scene whose Params
 has them, and records them in params.json. ``courant_only`` switches the energy and
-acceleration limits off (the stress tier's Courant sweep); ``time_steps`` picks the global step
-or individual time steps (spf.integrator.run).
+acceleration limits off (the stress tier's Courant sweep); ``time_stepping`` picks the global
+step (the default everywhere: hydra's) or individual time steps (spf.integrator.run).
 """
 
 import math
@@ -48,9 +48,9 @@ class HydroOptions:
                                            "acceleration_factor sqrt(h_i / |a_i|)", above=0.0)
     courant_only: bool = parameter(False, "the Courant factor alone sets the step (energy and "
                                    "acceleration limits off; the stress tier's sweep)")
-    time_steps: str = parameter("global", "global: one step for all particles (hydra's); "
-                                "individual: power-of-two time bins with a limiter (SWIFT's "
-                                "kind; spf.individual)", choices=TIME_STEPPING)
+    time_stepping: str = parameter("global", "global: one step for all particles (hydra's); "
+                                   "individual: power-of-two time bins with a limiter (SWIFT's "
+                                   "kind; spf.individual)", choices=TIME_STEPPING)
 
 
 def hydro_spec(p, **extra):
@@ -67,6 +67,6 @@ def step_options(p):
     if hasattr(p, "acceleration_factor"):
         options["acceleration_factor"] = (math.inf if getattr(p, "courant_only", False)
                                           else float(p.acceleration_factor))
-    if hasattr(p, "time_steps"):
-        options["time_steps"] = p.time_steps
+    if hasattr(p, "time_stepping"):
+        options["time_stepping"] = p.time_stepping
     return options

@@ -257,6 +257,7 @@ def _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots, r
     checks = [dataclasses.replace(c, case=case) for c in scene.metrics(result, p)]
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
                "wall_s": wall, "steps": result.steps, "n_particles": result.particles.n,
+               "time_stepping": result.time_stepping, "particle_updates": result.particle_updates,
                "neighbour_pairs": result.neighbour_pairs, "git_revision": info["git_revision"],
                "revision": info["revision"], "clean": info["clean"],
                "code_hash": info["code_hash"], "parameters": parameters_used,
