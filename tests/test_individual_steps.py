@@ -411,3 +411,25 @@ def test_sod_l1_with_individual_steps_agrees_with_the_global_step():
         assert checks[name].measured == pytest.approx(global_checks[name].measured, rel=s), field
     shock = checks["shock position"]
     assert abs(shock.measured - global_checks["shock position"].measured) <= shock.tolerance
+
+
+def test_resume_of_an_individual_step_run_is_bit_identical(tmp_path):
+    """The bins, ticks and segment live in the State: a run resumed from a checkpoint taken in
+    the middle of a segment (particles in different bins) ends exactly as the uninterrupted
+    one."""
+    from spf.checkpoint import Checkpointing, checkpoint_files
+
+    physics = [Hydro(), Conservation()]
+    options = dict(progress=False, time_stepping="individual")
+    reference = run(_blast(8), BOX, physics, 0.02, **options)
+    assert reference.particle_updates < reference.steps * reference.particles.n  # bins differ
+    checkpoint = Checkpointing(tmp_path, every_steps=7, keep=100)
+    run(_blast(8), BOX, physics, 0.02, checkpoint=checkpoint, **options)
+    files = checkpoint_files(tmp_path)
+    assert files
+    for path in files:
+        resumed = run(_blast(8), BOX, physics, 0.02, resume=path, **options)
+        for name, value in _fields(reference.particles).items():
+            assert np.array_equal(getattr(resumed.particles, name), value), (path.name, name)
+        assert resumed.particle_updates == reference.particle_updates
+        assert np.array_equal(resumed.dt_history, reference.dt_history)
