@@ -368,10 +368,14 @@ def _both(scene_name, **overrides):
 
 
 SEDOV_16 = {"resolution": 16}  # 4,096 particles, t = 0.05: the scene's whole blast
+# 3x the scene's length (a conservation run past the similarity rows): the shell reaches the
+# cold gas of the top bins, which without the wake-up is hit mid-step (energy 3.7 %, net
+# momentum 5e-3 when the wake-up was switched off)
+SEDOV_16_LONG = {"resolution": 16, "t_end": 0.15, "long_run": True}
 
 
 def test_sedov_conserves_energy_and_momentum_with_individual_steps():
-    (glob, _, _), (indiv, checks, summary) = _both("sedov", **SEDOV_16)
+    (glob, _, _), (indiv, checks, summary) = _both("sedov", **SEDOV_16_LONG)
     assert summary["time_stepping"] == "individual"
     assert indiv.particle_updates < 0.5 * glob.particle_updates  # the bins did their work
     assert indiv.woken > 0
