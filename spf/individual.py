@@ -13,7 +13,8 @@ next tick at which some particle's step ends:
    velocity, constant over its step, so this is its leapfrog drift, done in pieces);
 4. the particles whose step ends there are active: forces for them alone, at the positions of
    all and everyone's predicted v + a (t - t_mid,i) and u + (du/dt) (t - t_mid,i)
-   (spf.hydro_active says what inactive neighbours carry); a force term without a subset
+   (spf.hydro_active: inactive neighbours' densities predicted by the continuity equation
+   from their last evaluation, their h kept); a force term without a subset
    computation (gravity, repulsion) computes all particles, and only the active rows are kept;
 5. kick: v += a dt_i/2, u += (du/dt) dt_i/2 for the active particles, then their constraints;
 6. their limits for their next steps (the global step's criteria, per particle).
@@ -62,6 +63,9 @@ def start(state, terms, acceleration_factor, dt_max, t_end):
     pp["dt_limit"][:], state.time_bins["limiter"] = particle_limits(
         state, terms.forces, acceleration_factor, dt_max, t_end, everyone)
     state.time_bins.update(segment_start=float(state.time), segment_length=None, tick=TICKS)
+    for term in terms.forces:
+        if hasattr(term, "start_individual"):
+            term.start_individual(state)
 
 
 def particle_limits(state, forces, acceleration_factor, dt_max, t_end, which):
@@ -210,14 +214,8 @@ def _kick(state, terms, which, mask):
 def _active_forces(state, forces, velocity, internal_energy, active):
     """Forces of the active particles into their rows of the state's accelerations and du/dt;
     the other rows keep the values of their last evaluation (those their kicks use), and so do
-    the per-particle arrays a term replaces whole (gravity's acceleration, say). When every
-    particle is active this is the global step's force evaluation, unchanged."""
+    the per-particle arrays a term replaces whole (gravity's acceleration, say)."""
     n = state.particles.n
-    if active.size == n:
-        state.acceleration, state.dudt = np.zeros((n, 3)), np.zeros(n)
-        for term in forces:
-            term.add_forces(state, velocity, internal_energy)
-        return
     kept_acceleration, kept_dudt = state.acceleration, state.dudt
     kept = dict(state.per_particle)
     state.acceleration, state.dudt = np.zeros((n, 3)), np.zeros(n)
@@ -270,6 +268,9 @@ def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
         predicted_u = np.maximum(p.internal_energy + since_mid * state.dudt, 0.0)
     else:
         predicted_u = p.internal_energy
+    # time since each particle's last force evaluation (at the start of its step), for the
+    # continuity prediction of inactive neighbours' densities (spf.hydro_active)
+    state.since_force = _ticks_to_time(segment, tick - ti_begin)
     try:
         _active_forces(state, terms.forces, predicted_velocity, predicted_u, active)
     except ValueError as error:
@@ -277,6 +278,8 @@ def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
             f"numerical breakdown at step {state.step + 1}, t = {t_next:.6g}: the force "
             f"evaluation refused the state: {error}", quantity="force evaluation",
             step=state.step + 1, time=float(t_next)) from error
+    finally:
+        state.since_force = None
     _kick(state, terms, active, active_mask)
     tb["tick"] = tick
     state.time = t_next

@@ -80,6 +80,7 @@ class State:
     woken: int = 0
     synchronised: bool = True
     active: np.ndarray = None  # the particles a force evaluation is for (None: all); transient
+    since_force: np.ndarray = None  # per particle, time since its last force evaluation; transient
 
     def state_dict(self):
         """Plain data (arrays, scalars, Particles) for spf.checkpoint; copies nothing."""

@@ -17,7 +17,7 @@ from .centres import GroupCoreMeasurement
 from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
-from .hydro_active import subset_forces
+from .hydro_active import start_divergence, subset_forces
 from .kernels import kernel_id
 from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
 from .species import GasSubset
@@ -194,6 +194,11 @@ class HydroTerm:
                 ratio = np.where(dudt < 0.0, p.internal_energy[which] / -dudt, np.inf)
             limits["energy"] = self.spec.energy_factor * ratio
         return limits
+
+    def start_individual(self, state):
+        """Set up what individual time steps carry beyond the global step (div v for the
+        continuity prediction of inactive neighbours; spf.hydro_active)."""
+        start_divergence(self, state)
 
     def neighbours(self, state):
         """The gas's pair list (offsets, index) valid at the current positions and h (for the

@@ -25,7 +25,7 @@ from comparisons.common.peer_rule import peer_bound
 from comparisons.harness.runner import run_scene
 from comparisons.scenes import sedov, sod
 from spf import individual
-from spf.integrator import State, _start, run
+from spf.integrator import State, _compute_forces, _start, run
 from spf.neighbours import kernel_lengths, neighbour_list
 from spf.particles import Box, Particles
 from spf.physics import Conservation, Damping, Hydro
@@ -246,11 +246,13 @@ def test_active_subset_forces_equal_the_full_evaluation_on_active_rows(options):
         # N_neigh = N_SPH makes hydra's h update the identity (s = 1, a = 0.4: h (0.6 + 0.4)),
         # so both evaluations below see the same h everywhere
         state.per_particle["n_neigh"][:] = n_sph
+        terms.forces[0].start_individual(state)
         return state, terms
 
     full, full_terms = started()
-    individual._active_forces(full, full_terms.forces, full.particles.velocity,
-                              full.particles.internal_energy, np.arange(full.particles.n))
+    _compute_forces(full, full_terms.forces, full.particles.velocity,  # the global step's
+                    full.particles.internal_energy)
+    full_terms.forces[0].start_individual(full)  # div v at the new h
     state, terms = started()
     p = state.particles
     active = np.sort(np.random.default_rng(0).choice(p.n, p.n // 3, replace=False))
@@ -261,10 +263,50 @@ def test_active_subset_forces_equal_the_full_evaluation_on_active_rows(options):
     assert np.array_equal(state.acceleration[active], full.acceleration[active])
     assert np.array_equal(state.dudt[active], full.dudt[active])
     assert np.array_equal(p.density[active], full.particles.density[active])
-    for key in ("signal_speed", "hydro_dudt", "n_neigh"):
+    for key in ("signal_speed", "hydro_dudt", "n_neigh", "div_v"):
         assert np.array_equal(state.per_particle[key][active], full.per_particle[key][active]), key
     assert np.array_equal(state.acceleration[inactive], kept_acceleration[inactive])
     assert np.array_equal(state.dudt[inactive], kept_dudt[inactive])
+
+
+# An SPH velocity divergence of a linear field on a lattice more than 3h inside its surface:
+# the kernel sum's discreteness error only (Monaghan 1992 sec. 2), measured 0.66 % for 52
+# neighbours; 2 % keeps it a test of the sign, the 1/rho_i and the factor 3.
+LATTICE_DIVERGENCE = 2e-2
+
+
+def test_inactive_densities_follow_the_continuity_equation():
+    """An open lattice in homologous expansion v = H (x - c): its interior div v is 3H, and an
+    inactive particle's pressure is taken at rho_j exp(-(div v)_j (t - t_j)), its stored
+    density left as evaluated."""
+    n_side = 12
+    grid = (np.arange(n_side) + 0.5) / n_side
+    position = np.stack(np.meshgrid(grid, grid, grid, indexing="ij"), -1).reshape(-1, 3)
+    hubble = 2.0
+    velocity = hubble * (position - 0.5)
+    n = len(position)
+    # rho ~ 8 so that a lost 1/rho_i in div v shows
+    particles = Particles(position, velocity, np.full(n, 8.0 / n), np.full(n, 1.0))
+    box = Box(None, periodic=False)
+    spec = Hydro(n_sph=52)
+    state, terms = _start(particles, box, [spec])
+    terms.forces[0].start_individual(state)
+    p = state.particles
+    interior = np.all(np.abs(p.position - 0.5) < 0.5 - 3.0 * p.smoothing_length[:, None], axis=1)
+    assert interior.sum() >= 27
+    div_v = state.per_particle["div_v"]
+    np.testing.assert_allclose(div_v[interior], 3.0 * hubble, rtol=LATTICE_DIVERGENCE)
+    active = np.flatnonzero(interior)[::2]
+    inactive = np.setdiff1d(np.arange(n), active)
+    stored = p.density.copy()
+    since = np.full(n, 0.01)
+    state.since_force = since
+    individual._active_forces(state, terms.forces, p.velocity, p.internal_energy, active)
+    assert np.array_equal(p.density[inactive], stored[inactive])
+    expected = (spec.gamma - 1.0) * stored * np.exp(-div_v * since) * p.internal_energy
+    np.testing.assert_allclose(p.pressure[inactive], expected[inactive], rtol=1e-15)
+    assert np.all(p.pressure[inactive][interior[inactive]]
+                  < (spec.gamma - 1.0) * stored[inactive][interior[inactive]])  # expanding
 
 
 # ------------------------------------------------------------------------- runs of the engine
@@ -385,8 +427,9 @@ def test_sedov_conserves_energy_and_momentum_with_individual_steps():
 
 def test_sedov_with_individual_steps_agrees_with_the_global_step():
     """The blast's own measures within the scene's stated errors of the global-step run: the
-    shock radius within its tolerance of one ambient h, the binned peak density and the shell
-    L1 within the spread of SWIFT's two schemes (the peer rule's s, measured at 32^3)."""
+    shock radius within its tolerance of one ambient h, the binned peak density, the shell L1
+    and the energy error within the spread of SWIFT's two schemes (the peer rule's s, measured
+    at 32^3)."""
     (_, global_checks, _), (_, checks, _) = _both("sedov", **SEDOV_16)
     radius = "shock radius r_peak/R"
     assert abs(checks[radius].measured - global_checks[radius].measured) \
@@ -397,6 +440,10 @@ def test_sedov_with_individual_steps_agrees_with_the_global_step():
                        for f in sedov.FIELDS)):
         s = abs(spread["sphenix"][key] / spread["minimal"][key] - 1.0)
         assert checks[row].measured == pytest.approx(global_checks[row].measured, rel=s), row
+    # the energy error no worse than the global step's by more than that spread
+    s = abs(spread["sphenix"]["energy change"] / spread["minimal"]["energy change"] - 1.0)
+    assert checks["total energy drift"].measured \
+        <= (1.0 + s) * global_checks["total energy drift"].measured
 
 
 SOD_32 = {"resolution": 32, "initial_particles": "peer"}  # the quick case: 9,216 particles
