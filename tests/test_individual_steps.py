@@ -28,7 +28,7 @@ from spf import individual
 from spf.integrator import State, _compute_forces, _start, run
 from spf.neighbours import kernel_lengths, neighbour_list
 from spf.particles import Box, Particles
-from spf.physics import Conservation, Damping, Hydro
+from spf.physics import Conservation, ConstantVelocity, Damping, Hydro
 from spf.time_bins import (LIMITER_BINS, LIMITER_FACTOR, MAX_BIN, alignment_cap,
                            bins_from_limits, floor_log2, limited_bins, step_length, wake_ups)
 
@@ -353,6 +353,29 @@ def test_every_particle_is_synchronised_at_every_output_and_at_the_end():
     # the energy record holds the synchronised states only, the outputs among them
     recorded = result.records["conservation"]["time"]
     assert set(outputs_t for outputs_t, *_ in outputs) <= set(recorded.tolist())
+
+
+def test_a_held_group_steps_as_one():
+    """A ConstantVelocity group takes its members' smallest bin: after every substep its
+    members share one step (begin and end), and its centre of mass moves at the target."""
+    particles = _blast()
+    near = np.argsort(np.linalg.norm(particles.position - 0.3, axis=1))[:30]
+    particles.group[near] = 1
+    target = np.array([0.1, 0.0, 0.0])
+    shared = []
+
+    def after_substep(state):
+        pp, held = state.per_particle, state.particles.group == 1
+        shared.append(np.unique(pp["ti_begin"][held]).size == np.unique(pp["ti_end"][held]).size
+                      == 1)
+
+    result = run(particles, BOX, [Hydro(), ConstantVelocity(1, tuple(target))], 0.02,
+                 progress=after_substep, time_stepping="individual")
+    assert result.particle_updates < result.steps * particles.n and all(shared)
+    p = result.particles
+    held = p.group == 1
+    centre = (p.mass[held, None] * p.velocity[held]).sum(axis=0) / p.mass[held].sum()
+    np.testing.assert_allclose(centre, target, atol=1e-15)
 
 
 def test_one_bin_for_every_particle_is_the_global_step_to_round_off():
