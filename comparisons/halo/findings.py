@@ -102,7 +102,7 @@ def tier_rows(summaries):
 
 
 def claims(summaries, rows):
-    from ..harness.claims import PAPER, figure_of, from_rows, select
+    from ..harness.claims import PAPER, from_rows, row_value, select
     from ..scenes.cluster_infall import PAPER_CASES
 
     if not any(s["case"].split(" (")[0] in PAPER_CASES for s in summaries):
@@ -117,8 +117,12 @@ def claims(summaries, rows):
             ("light", "a collisionless clump of the gas mass traces nearly the same path "
                       "(sec. 1)")):
         matched = select(tier, contains=NAMES[key])
+        # one value per resolution: the claim's verdict rests on every row, so show each
+        measured = "; ".join(f"{r['check'].split(': ')[0]}: {row_value(r)}"
+                             if ": " in r["check"] else row_value(r) for r in matched)
         out.append(from_rows(PAPER, f"Set 4: {NAMES[key]}", matched, "cluster_infall",
-                             reference=f"Tittley+2001: {reference}", figure=figure,
+                             reference=f"Tittley+2001: {reference}", measured=measured,
+                             figure=figure,
                              caption="Figure 1 reproduced: paths in the orbital plane"))
     return out
 
