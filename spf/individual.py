@@ -35,6 +35,22 @@ TICKS = 1 << MAX_BIN
 PER_PARTICLE = ("ti_begin", "ti_end", "time_bin", "dt_limit")
 
 
+def predict(state, terms, lead, constrain_dt):
+    """Velocities and internal energies predicted ``lead`` after the particles' last kick (one
+    time for all, the global step's half step, or one per particle) for a force evaluation; the
+    constraints see the predicted velocities with ``constrain_dt``. A negative predicted energy
+    (which the second half-kick may undo) would make the sound speed imaginary, so it is floored
+    at 0; the predictor only feeds the force evaluation."""
+    p = state.particles
+    per_particle = lead[:, None] if np.ndim(lead) else lead
+    predicted_velocity = p.velocity + per_particle * state.acceleration
+    for c in terms.constraints:
+        c.constrain(state, predicted_velocity, constrain_dt, False)
+    if terms.adiabatic:
+        return predicted_velocity, np.maximum(p.internal_energy + lead * state.dudt, 0.0)
+    return predicted_velocity, p.internal_energy
+
+
 def unsupported(terms):
     """Why these terms cannot run with individual time steps (None if they can)."""
     for term in terms.constraints:
@@ -261,13 +277,7 @@ def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
     active = np.flatnonzero(active_mask)
     # each particle's predictor from its own step's midpoint: t - t_mid,i
     since_mid = _ticks_to_time(segment, (tick - ti_begin) - 0.5 * (ti_end - ti_begin))
-    predicted_velocity = p.velocity + since_mid[:, None] * state.acceleration
-    for c in terms.constraints:
-        c.constrain(state, predicted_velocity, None, False)
-    if terms.adiabatic:
-        predicted_u = np.maximum(p.internal_energy + since_mid * state.dudt, 0.0)
-    else:
-        predicted_u = p.internal_energy
+    predicted_velocity, predicted_u = predict(state, terms, since_mid, None)
     # time since each particle's last force evaluation (at the start of its step), for the
     # continuity prediction of inactive neighbours' densities (spf.hydro_active)
     state.since_force = _ticks_to_time(segment, tick - ti_begin)

@@ -400,15 +400,7 @@ def _step(state, terms, dt):
     _kick(state, terms.constraints, half, terms.adiabatic)
     p.position += dt * p.velocity
     wrap_positions(p.position, state.box)
-    predicted_velocity = p.velocity + half * state.acceleration
-    for c in terms.constraints:
-        c.constrain(state, predicted_velocity, half, False)
-    if terms.adiabatic:
-        # The predictor only feeds the force evaluation; a negative prediction (which the second
-        # half-kick may undo) would make the sound speed imaginary, so it is floored at 0.
-        predicted_u = np.maximum(p.internal_energy + half * state.dudt, 0.0)
-    else:
-        predicted_u = p.internal_energy
+    predicted_velocity, predicted_u = individual.predict(state, terms, half, half)
     try:
         _compute_forces(state, terms.forces, predicted_velocity, predicted_u)
     except ValueError as error:
