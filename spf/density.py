@@ -176,8 +176,9 @@ def hydra_update(h, n_neigh, n_sph, h_min):
     return np.maximum(h * (1.0 - a + a * s), h_min)
 
 
-def exact_smoothing_lengths(position, n_sph, box, h_min=0.0):
-    """h_i with exactly n_sph particles (i included) inside 2h_i, then h >= h_min."""
+def exact_smoothing_lengths(position, n_sph, box, h_min=0.0, queries=None):
+    """h_i with exactly n_sph particles (i included) inside 2h_i, then h >= h_min; for the
+    particles ``queries`` (indices) only when given, in their order."""
     n = position.shape[0]
     if n_sph >= n:
         raise ValueError(f"N_SPH = {n_sph} needs more than {n} particles")
@@ -185,5 +186,6 @@ def exact_smoothing_lengths(position, n_sph, box, h_min=0.0):
         tree = cKDTree(position, boxsize=box.lengths)
     else:
         tree = cKDTree(position)
-    distance, _ = tree.query(position, k=[n_sph, n_sph + 1], workers=-1)
+    wanted = position if queries is None else position[queries]
+    distance, _ = tree.query(wanted, k=[n_sph, n_sph + 1], workers=-1)
     return np.maximum(0.25 * (distance[:, 0] + distance[:, 1]), h_min)

@@ -66,7 +66,8 @@ def subset_forces(term, state, velocity, internal_energy, active):
         h[active] = hydra_update(h[active], per_particle["n_neigh"][active], spec.n_sph,
                                  spec.h_min)
     else:
-        h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min)[active]
+        h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min,
+                                            queries=active)
     offsets, index = term._pair_list(state, p.position, h)
     sub_offsets, sub_index = subset_pairs(offsets, index, active)
     lengths = kernel_lengths(state.box)

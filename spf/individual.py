@@ -29,7 +29,7 @@ from .errors import NumericalBreakdown
 from .neighbours import kernel_lengths
 from .particles import wrap_positions
 from .time_bins import (LIMITER_BINS, LIMITER_FACTOR, MAX_BIN, alignment_cap, bins_from_limits,
-                        floor_log2, limited_bins, step_length, synchronise_groups, wake_ups)
+                        floor_log2, limited_bins, synchronise_groups, wake_ups)
 
 TICKS = 1 << MAX_BIN
 PER_PARTICLE = ("ti_begin", "ti_end", "time_bin", "dt_limit")
@@ -130,8 +130,7 @@ def particle_limits(state, forces, acceleration_factor, dt_max, t_end, which):
 def _time(bins_state, tick):
     if tick == TICKS:
         return bins_state["segment_end"]
-    return bins_state["segment_start"] + bins_state["segment_length"] * np.ldexp(float(tick),
-                                                                                -MAX_BIN)
+    return bins_state["segment_start"] + _ticks_to_time(bins_state["segment_length"], tick)
 
 
 def _ticks_to_time(segment, ticks):

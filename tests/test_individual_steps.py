@@ -45,6 +45,16 @@ ONE_BIN_ROUND_OFF = 1e-13
 # error, not round-off; held to a tenth of the Sedov scene's 1 % energy budget (measured
 # 4.7e-5 at 16^3).
 INDIVIDUAL_MOMENTUM_TOLERANCE = 0.1 * sedov.ENERGY_TOLERANCE
+# A few floating-point operations on values of order one (a kick, a drift, an exp): their
+# results agree with the hand formula to a few ulps, 1e-14 leaves ~50 (the same arithmetic in
+# another order, not another formula).
+FEW_OPERATIONS = 1e-14
+# The continuity prediction is one multiply and one exp per particle, in the test's order: an
+# ulp or so (2.2e-16) of disagreement at most.
+ONE_OPERATION = 1e-15
+# A held group's mass-weighted mean velocity against its target of order 0.1: the constraint
+# sets it exactly, then a sum over the group's members adds an ulp per member.
+HELD_CENTRE_ROUND_OFF = 1e-15
 
 
 # ------------------------------------------------------------------------------- bin arithmetic
@@ -215,9 +225,9 @@ def test_a_woken_step_is_the_kdk_step_of_its_new_length():
                             kernel_lengths(state.box)) == 1
     assert state.per_particle["ti_end"][0] == new_end
     expected_v = v0[0] + 0.5 * new * a0[0]
-    np.testing.assert_allclose(state.particles.velocity[0], expected_v, rtol=1e-14)
+    np.testing.assert_allclose(state.particles.velocity[0], expected_v, rtol=FEW_OPERATIONS)
     np.testing.assert_allclose(state.particles.position[0], (x0[0] + elapsed * expected_v) % 1.0,
-                               rtol=1e-14)
+                               rtol=FEW_OPERATIONS)
     assert state.particles.internal_energy[0] == pytest.approx(u0[0] + 0.5 * new * dudt0[0],
                                                                rel=1e-14)
     assert state.per_particle["time_bin"][0] == floor_log2(np.array([new_end - begin]))[0]
@@ -304,7 +314,7 @@ def test_inactive_densities_follow_the_continuity_equation():
     individual._active_forces(state, terms.forces, p.velocity, p.internal_energy, active)
     assert np.array_equal(p.density[inactive], stored[inactive])
     expected = (spec.gamma - 1.0) * stored * np.exp(-div_v * since) * p.internal_energy
-    np.testing.assert_allclose(p.pressure[inactive], expected[inactive], rtol=1e-15)
+    np.testing.assert_allclose(p.pressure[inactive], expected[inactive], rtol=ONE_OPERATION)
     assert np.all(p.pressure[inactive][interior[inactive]]
                   < (spec.gamma - 1.0) * stored[inactive][interior[inactive]])  # expanding
 
@@ -375,7 +385,7 @@ def test_a_held_group_steps_as_one():
     p = result.particles
     held = p.group == 1
     centre = (p.mass[held, None] * p.velocity[held]).sum(axis=0) / p.mass[held].sum()
-    np.testing.assert_allclose(centre, target, atol=1e-15)
+    np.testing.assert_allclose(centre, target, atol=HELD_CENTRE_ROUND_OFF)
 
 
 def test_one_bin_for_every_particle_is_the_global_step_to_round_off():
