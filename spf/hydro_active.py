@@ -21,37 +21,19 @@ evaluation (at t_j), and why:
   still pushes with its predicted pressure.
 
 The loops (spf.density, spf.hydro) are the global step's, unchanged: they run over a pair list
-in which only the active particles have pairs (``subset_pairs``), into scratch arrays whose
-active rows are kept; the inactive rows they produce (a bare self-density, zero forces) are
-discarded: O(N) per substep on top of the active particles' pairs, which keeps one copy of
+in which only the active particles have rows (``neighbours.row_pairs``, found afresh at each
+substep from the current positions: a Verlet-skin list of all particles would be rebuilt every
+few substeps at O(N pairs), which measured half of a Sedov run's time), into scratch arrays
+whose active rows are kept; the inactive rows they produce (a bare self-density, zero forces)
+are discarded: O(N) per substep on top of the active particles' pairs, which keeps one copy of
 each loop. Gas-only runs (spf.individual refuses collisionless particles).
 """
 import numpy as np
-from numba import njit, prange
 
 from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .neighbours import kernel_lengths
-
-
-@njit(cache=True, parallel=True)
-def subset_pairs(offsets, index, active):
-    """(offsets, index) of the pair list restricted to the rows of ``active`` (others empty)."""
-    n = offsets.shape[0] - 1
-    sub_offsets = np.zeros(n + 1, dtype=np.int64)
-    for a in range(active.shape[0]):
-        i = active[a]
-        sub_offsets[i + 1] = offsets[i + 1] - offsets[i]
-    for i in range(n):
-        sub_offsets[i + 1] += sub_offsets[i]
-    sub_index = np.empty(sub_offsets[n], dtype=np.int64)
-    for a in prange(active.shape[0]):
-        i = active[a]
-        start = sub_offsets[i]
-        for k in range(offsets[i], offsets[i + 1]):
-            sub_index[start + k - offsets[i]] = index[k]
-    return sub_offsets, sub_index
 
 
 def subset_forces(term, state, velocity, internal_energy, active):
@@ -68,8 +50,7 @@ def subset_forces(term, state, velocity, internal_energy, active):
     else:
         h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min,
                                             queries=active)
-    offsets, index = term._pair_list(state, p.position, h)
-    sub_offsets, sub_index = subset_pairs(offsets, index, active)
+    sub_offsets, sub_index = term.neighbours(state, active)
     lengths = kernel_lengths(state.box)
     density = np.empty(n)
     n_neigh = np.empty(n)
@@ -121,7 +102,7 @@ def subset_forces(term, state, velocity, internal_energy, active):
         per_particle["viscous_acceleration"][active] = viscous[active]
     per_particle["signal_speed"][active] = signal_speed[active]
     per_particle["hydro_dudt"][active] = dudt[active]
-    state.neighbour_pairs = int(offsets[-1])
+    state.neighbour_pairs = int(sub_offsets[-1])
     return int(sub_offsets[-1])
 
 

@@ -148,10 +148,11 @@ def _constrain(state, constraints, selected, velocity, half, record):
             c.constrain(state, velocity, half, record)
 
 
-def _neighbours(state, forces):
+def _neighbours(state, forces, rows):
+    """The pair rows of the particles ``rows`` (the limiter's), or None without gas."""
     for term in forces:
         if hasattr(term, "neighbours"):
-            return term.neighbours(state)
+            return term.neighbours(state, rows)
     return None
 
 
@@ -257,10 +258,10 @@ def substep(state, terms, outputs, acceleration_factor, dt_max, t_end):
     tb, pp, p = state.time_bins, state.per_particle, state.particles
     if tb["tick"] == TICKS:
         _start_segment(state, outputs[state.next_output])
-    pairs = _neighbours(state, terms.forces)
     lengths = kernel_lengths(state.box)
     starting_mask = pp["ti_end"] == tb["tick"]
     starting = np.flatnonzero(starting_mask)
+    pairs = _neighbours(state, terms.forces, starting)
     _assign_bins(state, terms, starting, starting_mask, pairs, lengths)
     _kick(state, terms, starting, starting_mask)
     state.woken += _wake(state, terms, starting, pairs, lengths)

@@ -403,6 +403,242 @@ def neighbour_list(position, radius, box):
     return offsets, index, gather_count, order
 
 
+# The pair rows of a few particles (individual time steps): a grid per class of search radius.
+LEVEL_RATIO = 2.0  # radii within a factor 2 share a level's grid
+ROW_CELLS_PER_SUPPORT = 2  # cell edge: half the level's largest R (measured: 2.5x fewer ns
+# per pair than 1 where R spreads 4x, the same where it does not)
+
+
+@njit(cache=True)
+def _level(radius, r_min, n_levels):
+    """The level of a search radius: floor(log_LEVEL_RATIO(R / r_min)), at most the last."""
+    return min(int(math.floor(math.log(radius / r_min) / math.log(LEVEL_RATIO))), n_levels - 1)
+
+
+@njit(cache=True)
+def _level_sizes(radius, r_min, n_levels):
+    """(particles, largest R) of each level."""
+    count = np.zeros(n_levels, dtype=np.int64)
+    largest = np.zeros(n_levels)
+    for i in range(radius.shape[0]):
+        lv = _level(radius[i], r_min, n_levels)
+        count[lv] += 1
+        largest[lv] = max(largest[lv], radius[i])
+    return count, largest
+
+
+@njit(cache=True)
+def _level_cell_sort(position, radius, r_min, origin, cell_sizes, ncells, cell_bases, total):
+    """Counting sort of the particles into the cells of their levels' grids, all levels' cells
+    numbered in one range (level lv's from cell_bases[lv]): (cell_start, order)."""
+    n = position.shape[0]
+    n_levels = cell_bases.shape[0]
+    cell_of = np.empty(n, dtype=np.int64)
+    cell_start = np.zeros(total + 1, dtype=np.int64)
+    for i in range(n):
+        lv = _level(radius[i], r_min, n_levels)
+        cx = _cell_index(position[i, 0], origin[0], cell_sizes[lv, 0], ncells[lv, 0])
+        cy = _cell_index(position[i, 1], origin[1], cell_sizes[lv, 1], ncells[lv, 1])
+        cz = _cell_index(position[i, 2], origin[2], cell_sizes[lv, 2], ncells[lv, 2])
+        c = cell_bases[lv] + (cx * ncells[lv, 1] + cy) * ncells[lv, 2] + cz
+        cell_of[i] = c
+        cell_start[c + 1] += 1
+    for c in range(total):
+        cell_start[c + 1] += cell_start[c]
+    cursor = cell_start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cell_of[i]
+        order[cursor[c]] = i
+        cursor[c] += 1
+    return cell_start, order
+
+
+@njit(cache=True, inline="always")
+def _visit_level(xi, yi, zi, i, ri2, reach, origin, cell_size, ncell, periodic, lengths,
+                 cell_start, order, sorted_position, sorted_radius, start, end, out_index,
+                 fill):
+    """Count (fill=False) or list (from out_index[start], the overflow past ``end`` into
+    out_index[-1]) the j != i of one level's grid with r_ij < max(R_i, R_j), visiting its
+    cells within ``reach`` (at least both radii, widened by the slack) of x_i."""
+    count = 0
+    overflow = out_index.shape[0] - 1
+    reach2 = reach * reach
+    lox, hix = _cell_span(xi, reach, origin[0], cell_size[0], ncell[0], periodic)
+    loy, hiy = _cell_span(yi, reach, origin[1], cell_size[1], ncell[1], periodic)
+    for a in range(lox, hix + 1):
+        gx = _gap(xi, a, origin[0], cell_size[0])
+        wa, shift_x = _image(a, ncell[0], lengths[0])
+        px = xi - shift_x
+        for b in range(loy, hiy + 1):
+            gy = _gap(yi, b, origin[1], cell_size[1])
+            d2 = gx * gx + gy * gy
+            if d2 >= reach2:
+                continue
+            chord = math.sqrt(reach2 - d2)
+            loz, hiz = _cell_span(zi, chord, origin[2], cell_size[2], ncell[2], periodic)
+            wb, shift_y = _image(b, ncell[1], lengths[1])
+            py = yi - shift_y
+            row = (wa * ncell[1] + wb) * ncell[2]
+            c = loz
+            while c <= hiz:
+                wc, shift_z = _image(c, ncell[2], lengths[2])
+                run = min(hiz - c, ncell[2] - 1 - wc)  # cells after c in the same image
+                pz = zi - shift_z
+                for k in range(cell_start[row + wc], cell_start[row + wc + run + 1]):
+                    dx = px - sorted_position[0, k]
+                    dy = py - sorted_position[1, k]
+                    dz = pz - sorted_position[2, k]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    rj = sorted_radius[k]
+                    j = order[k]
+                    if fill:
+                        slot = start + count
+                        if slot >= end:
+                            slot = overflow
+                        out_index[slot] = j
+                    count += (r2 < max(ri2, rj * rj)) & (j != i)
+                c += run + 1
+    return count
+
+
+def _make_row_gather(fill):
+    """The row search with ``fill`` frozen at compile time (as _make_gather)."""
+
+    @njit(cache=True, parallel=True)
+    def row_gather(position, radius, rows, slack, periodic, lengths, level_max, origin,
+                   cell_sizes, ncells, cell_bases, cell_start, order, sorted_position,
+                   sorted_radius, offsets, out_index, counts):
+        """For each particle i of ``rows``: count (into offsets[i + 1]) or list (into
+        out_index[offsets[i]:offsets[i + 1]], its count into counts[i], what does not fit
+        lost) its j != i with r_ij < max(R_i, R_j), over every level's grid (its cells
+        within max(R_i, the level's largest R) of x_i)."""
+        for a in prange(rows.shape[0]):
+            i = rows[a]
+            ri = radius[i]
+            count = 0
+            for level in range(level_max.shape[0]):
+                if level_max[level] == 0.0:
+                    continue  # an empty level
+                base = cell_bases[level]
+                total = ncells[level, 0] * ncells[level, 1] * ncells[level, 2]
+                count += _visit_level(
+                    position[i, 0], position[i, 1], position[i, 2], i, ri * ri,
+                    max(ri, level_max[level]) + slack, origin, cell_sizes[level],
+                    ncells[level], periodic, lengths, cell_start[base:base + total + 1],
+                    order, sorted_position, sorted_radius, offsets[i] + count, offsets[i + 1],
+                    out_index, fill)
+            if fill:
+                counts[i] = count
+            else:
+                offsets[i + 1] = count
+    return row_gather
+
+
+_count_rows = _make_row_gather(False)
+_list_rows = _make_row_gather(True)
+
+
+def row_pairs(position, radius, box, rows, capacity=None):
+    """The pair list's rows of the particles ``rows`` only, as CSR arrays over all particles
+    (the other rows empty): every j != i with r_ij < max(R_i, R_j), the pairs neighbour_list
+    lists, found from the current positions alone (no Verlet skin) in O(N) for a counting
+    sort and O(candidates of ``rows``) for the search. For individual time steps, where a
+    substep needs the rows of its few active particles and a full list would cost O(N pairs).
+
+    One grid would make the search slow wherever R varies much: a small-R row would visit
+    every cell a large R_j reaches across, a large-R row many small cells. So the particles
+    are sorted into levels of R within a factor LEVEL_RATIO, each with its own grid of cells
+    about as wide as its largest R, and a row visits each level's cells within max(R_i, that
+    level's largest R): a few cells per level. Returns (offsets, index), index int64.
+
+    ``capacity`` (per row of ``rows``, e.g. its count at the last query) gives each row room
+    for that many pairs, so that one pass lists them (the count pass costs as much as the
+    listing); rows with too little room are counted and listed again.
+    """
+    position = np.ascontiguousarray(position, dtype=np.float64)
+    radius = np.ascontiguousarray(radius, dtype=np.float64)
+    rows = np.ascontiguousarray(rows, dtype=np.int64)
+    n = position.shape[0]
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    if n == 0 or rows.size == 0:
+        return offsets, np.zeros(0, dtype=np.int64)
+    if not radius.min() > 0.0:
+        worst = int(np.argmin(radius))
+        raise ValueError(f"search radius {radius[worst]!r} of particle {worst} must be > 0")
+    r_min, r_max = float(radius.min()), float(radius.max())
+    if box.periodic and r_max > 0.5 * float(box.lengths.min()):
+        worst = int(np.argmax(radius))
+        raise ValueError(f"search radius {r_max:.6g} of particle {worst} exceeds half the "
+                         f"periodic box ({0.5 * float(box.lengths.min()):.6g}); the minimum "
+                         "image would miss neighbours: use more particles or a smaller N_SPH")
+    n_levels = int(math.floor(math.log(r_max / r_min) / math.log(LEVEL_RATIO))) + 1
+    count, level_max = _level_sizes(radius, r_min, n_levels)
+    if box.periodic:
+        origin, extent = np.zeros(3), box.lengths.astype(np.float64)
+    else:
+        origin = position.min(axis=0)
+        extent = np.maximum(position.max(axis=0) - origin, 1e-12 * max(1.0, r_max))
+    cell_sizes = np.empty((n_levels, 3))
+    ncells = np.ones((n_levels, 3), dtype=np.int64)
+    for lv in range(n_levels):
+        if count[lv]:  # cells ROW_CELLS_PER_SUPPORT per largest R, at most 2 per particle
+            fewest = float(extent.max()) / max(1, int(round(
+                (MAX_CELLS_PER_PARTICLE * int(count[lv])) ** (1 / 3))))
+            edge = max(float(level_max[lv]) / ROW_CELLS_PER_SUPPORT, fewest)
+            ncells[lv] = np.maximum(1, np.floor(extent / edge)).astype(np.int64)
+        cell_sizes[lv] = extent / ncells[lv]
+    if not box.periodic:
+        cell_sizes *= 1.0 + 1e-12  # particles on the upper face belong in the last cell
+    sizes = np.prod(ncells, axis=1)
+    cell_bases = np.concatenate(([0], np.cumsum(sizes)[:-1])).astype(np.int64)
+    cell_start, order = _level_cell_sort(position, radius, r_min, origin, cell_sizes, ncells,
+                                         cell_bases, int(sizes.sum()))
+    sorted_position = np.ascontiguousarray(position[order].T)  # (3, N): contiguous runs
+    sorted_radius = np.ascontiguousarray(radius[order])
+    # as neighbour_list: rounding must never move a neighbour out of the visited cells
+    slack = 1e-12 * (float(np.max(np.abs(origin))) + float(np.max(extent)) + r_max)
+    grids = (slack, box.periodic, box.lengths, level_max, origin, cell_sizes, ncells,
+             cell_bases, cell_start, order, sorted_position, sorted_radius)
+    # (box.lengths: zeros for an open box, no images)
+    counts = np.zeros(n, dtype=np.int64)
+    if capacity is None:  # count, then list
+        _count_rows(position, radius, rows, *grids, offsets, counts, counts)
+        np.cumsum(offsets, out=offsets)
+        index = np.empty(offsets[-1] + 1, dtype=np.int64)  # + 1: the overflow slot
+        _list_rows(position, radius, rows, *grids, offsets, index, counts)
+        return offsets, index[:-1]
+    room = np.zeros(n + 1, dtype=np.int64)
+    room[rows + 1] = capacity
+    np.cumsum(room, out=room)
+    spare = np.empty(room[-1] + 1, dtype=np.int64)  # + 1: the overflow slot
+    _list_rows(position, radius, rows, *grids, room, spare, counts)
+    short = rows[counts[rows] > np.asarray(capacity)]
+    if short.size:  # rows without room for all their pairs: counted and listed again
+        redo_offsets, redo_index = row_pairs(position, radius, box, short)
+    else:
+        redo_offsets, redo_index = offsets, spare  # (not read)
+    offsets[1:] = counts
+    np.cumsum(offsets, out=offsets)
+    index = np.empty(offsets[-1], dtype=np.int64)
+    _gather_rows(rows, room, spare, offsets, index, counts, redo_offsets, redo_index)
+    return offsets, index
+
+
+@njit(cache=True, parallel=True)
+def _gather_rows(rows, room, spare, offsets, index, counts, redo_offsets, redo_index):
+    """The final rows: each from its room in ``spare``, or from the list made again when it
+    had too little room."""
+    for a in prange(rows.shape[0]):
+        i = rows[a]
+        if counts[i] <= room[i + 1] - room[i]:
+            for k in range(counts[i]):
+                index[offsets[i] + k] = spare[room[i] + k]
+        else:
+            for k in range(counts[i]):
+                index[offsets[i] + k] = redo_index[redo_offsets[i] + k]
+
+
 def brute_force_pairs(position, radius, box):
     """Reference O(N^2) numpy pair search: the set of (i, j) with r_ij < max(R_i, R_j)."""
     d = position[:, None, :] - position[None, :, :]

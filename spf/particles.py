@@ -7,6 +7,7 @@ open domain (``size=None``), where the cell grid is fitted to the particles each
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 PARTICLE_TYPE_GAS = 0
 PARTICLE_TYPE_COLLISIONLESS = 1
@@ -200,8 +201,27 @@ def _require(ok, name, value, what):
 def wrap_positions(position, box):
     """Wrap positions into the periodic box in place (no-op for open boxes)."""
     if box.periodic:
-        lengths = box.lengths
-        np.mod(position, lengths, out=position)
-        # np.mod can return exactly L for tiny negative inputs; fold those back to 0.
-        position[position >= lengths] = 0.0
+        _wrap(position, np.ascontiguousarray(box.lengths, dtype=np.float64))
     return position
+
+
+@njit(cache=True)
+def _wrap(position, lengths):
+    """x mod L into [0, L) in place, as np.mod computes it (fmod, then + L if negative; bit
+    for bit, also the sign of a zero), where exactly L (a tiny negative x) folds back to 0;
+    coordinates inside are left untouched (fmod returns them exactly). One pass without
+    temporaries: it runs at every (sub)step over every particle."""
+    for i in range(position.shape[0]):
+        for a in range(3):
+            x = position[i, a]
+            length = lengths[a]
+            if 0.0 < x < length:
+                continue
+            m = np.fmod(x, length)
+            if m < 0.0:
+                m += length
+            elif m == 0.0:
+                m = 0.0  # np.mod's zero is +0
+            if m >= length:
+                m = 0.0
+            position[i, a] = m

@@ -86,9 +86,17 @@ ENERGY_RUNAWAY_FACTOR = 2.0
 
 def total_energy(particles):
     """K + U = sum m (u + v^2 / 2)."""
-    v = particles.velocity
-    return float(np.dot(particles.mass,
-                        particles.internal_energy + 0.5 * np.einsum("ij,ij->i", v, v)))
+    return float(_energy_sum(particles.mass, particles.internal_energy, particles.velocity))
+
+
+@njit(cache=True)
+def _energy_sum(mass, internal_energy, velocity):
+    """sum m (u + v^2 / 2) in one pass (the runaway check runs it at every (sub)step)."""
+    total = 0.0
+    for i in range(mass.shape[0]):
+        v2 = velocity[i, 0] ** 2 + velocity[i, 1] ** 2 + velocity[i, 2] ** 2
+        total += mass[i] * (internal_energy[i] + 0.5 * v2)
+    return total
 
 
 def check_energy(state, initial_energy):

@@ -19,12 +19,19 @@ from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydr
 from .hydro import balsara_factor, hydro_forces
 from .hydro_active import start_divergence, subset_forces
 from .kernels import kernel_id
-from .neighbours import kernel_lengths, neighbour_list, permute_pairs, skin_covers
+from .neighbours import (kernel_lengths, neighbour_list, permute_pairs, row_pairs,
+                         skin_covers)
 from .species import GasSubset
 from .symmetrisation import symmetrisation_id
 
 FORCE, CONSTRAINT, MEASUREMENT = "force", "constraint", "measurement"
 
+
+# Room for a particle's pair row at its next query (individual time steps): its last count
+# x 1.25 + 8 (a row rarely grows more between two of its steps; one that does is listed again),
+# 1.25 N_SPH before its first.
+ROW_ROOM_FACTOR = 1.25
+ROW_ROOM_SPARE = 8
 
 class HydroTerm:
     """SPH density and forces (spf.physics.Hydro) on the gas; collisionless particles (dark
@@ -54,6 +61,8 @@ class HydroTerm:
             state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         self.first = True
         self.pairs = None  # (offsets, index, build positions, build radii, build ids), of the gas
+        self.row_cache = None  # the last neighbours() answer: (rows, positions, h, pairs)
+        self.row_room = None  # per gas particle: the room its row gets at the next query
         self.handed_order = None  # the gas's cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
 
@@ -67,6 +76,7 @@ class HydroTerm:
         this term's last build handed out (the integrator's reordering), else drop it."""
         order, self.handed_order = self.handed_order, None
         self.gas = GasSubset(state.particles)
+        self.row_cache = self.row_room = None
         if self.pairs is None:
             return
         offsets, index, built_at, radius, ids = self.pairs
@@ -200,12 +210,27 @@ class HydroTerm:
         continuity prediction of inactive neighbours; spf.hydro_active)."""
         start_divergence(self, state)
 
-    def neighbours(self, state):
-        """The gas's pair list (offsets, index) valid at the current positions and h (for the
-        time-step limiter of spf.individual)."""
+    def neighbours(self, state, rows):
+        """The pair list's rows (offsets, index) of the particles ``rows`` at the current
+        positions and h, the others empty (individual time steps, gas-only runs: the
+        limiter's rows, and the active particles' in spf.hydro_active), from
+        neighbours.row_pairs. The last answer is given again when the rows, the positions
+        and h are all unchanged: a substep's limiter asks for the rows of the particles whose
+        forces the previous substep found, where nothing has moved since."""
         p = state.particles
-        return self._pair_list(state, self.gas.take(p.position),
-                               self.gas.take(p.smoothing_length))
+        cached = self.row_cache
+        if cached is not None and np.array_equal(cached[0], rows) \
+                and np.array_equal(cached[1], p.position) \
+                and np.array_equal(cached[2], p.smoothing_length):
+            return cached[3]
+        if self.row_room is None:
+            self.row_room = np.full(p.n, ROW_ROOM_FACTOR * self.spec.n_sph, dtype=np.int64)
+        pairs = row_pairs(p.position, 2.0 * p.smoothing_length, state.box, rows,
+                          capacity=self.row_room[rows])
+        found = pairs[0][rows + 1] - pairs[0][rows]
+        self.row_room[rows] = np.ceil(ROW_ROOM_FACTOR * found).astype(np.int64) + ROW_ROOM_SPARE
+        self.row_cache = (np.array(rows), p.position.copy(), p.smoothing_length.copy(), pairs)
+        return pairs
 
     def timestep_limits(self, state):
         """{criterion: (dt, particle)}: courant h_i/v_sig,i and, where u falls,

@@ -55,6 +55,16 @@ ONE_OPERATION = 1e-15
 # A held group's mass-weighted mean velocity against its target of order 0.1: the constraint
 # sets it exactly, then a sum over the group's members adds an ulp per member.
 HELD_CENTRE_ROUND_OFF = 1e-15
+# The same pairs summed in another order (a substep's rows come from neighbours.row_pairs, the
+# global step's from the full list): each sum of ~60 terms of either sign moves by a few ulps
+# of its largest term; held to 1e-14 of the quantity's largest value (measured 4e-16).
+PAIR_ORDER_ROUND_OFF = 1e-14
+
+
+def _same_to_pair_order(a, b):
+    """a and b equal but for the order of the pair sums (PAIR_ORDER_ROUND_OFF)."""
+    scale = float(np.max(np.abs(b))) if np.size(b) else 0.0
+    return np.allclose(a, b, rtol=0.0, atol=PAIR_ORDER_ROUND_OFF * scale)
 
 
 # ------------------------------------------------------------------------------- bin arithmetic
@@ -244,9 +254,9 @@ def _noisy_box(n=800, seed=2):
                                      {"smoothing": "exact"}])
 def test_active_subset_forces_equal_the_full_evaluation_on_active_rows(options):
     """At the same positions, velocities, energies and h, the subset evaluation's active rows
-    are the full evaluation's bit for bit (the same loops over the same pairs; the inactive
-    neighbours carry the density and factors the full evaluation gives them), and the inactive
-    rows keep their previous forces."""
+    are the full evaluation's but for the order of the pair sums (the same loops over the same
+    pairs; the inactive neighbours carry the density and factors the full evaluation gives
+    them), and the inactive rows keep their previous forces."""
     box = Box((1.0, 1.0, 1.0))
     physics = [Hydro(**options)]
     n_sph = physics[0].n_sph
@@ -270,11 +280,14 @@ def test_active_subset_forces_equal_the_full_evaluation_on_active_rows(options):
     kept_acceleration, kept_dudt = state.acceleration.copy(), state.dudt.copy()
     individual._active_forces(state, terms.forces, p.velocity, p.internal_energy, active)
     assert np.array_equal(p.smoothing_length, full.particles.smoothing_length)
-    assert np.array_equal(state.acceleration[active], full.acceleration[active])
-    assert np.array_equal(state.dudt[active], full.dudt[active])
-    assert np.array_equal(p.density[active], full.particles.density[active])
-    for key in ("signal_speed", "hydro_dudt", "n_neigh", "div_v"):
-        assert np.array_equal(state.per_particle[key][active], full.per_particle[key][active]), key
+    assert _same_to_pair_order(state.acceleration[active], full.acceleration[active])
+    assert _same_to_pair_order(state.dudt[active], full.dudt[active])
+    assert _same_to_pair_order(p.density[active], full.particles.density[active])
+    assert np.array_equal(state.per_particle["n_neigh"][active],
+                          full.per_particle["n_neigh"][active])  # a count: exact
+    for key in ("signal_speed", "hydro_dudt", "div_v"):
+        assert _same_to_pair_order(state.per_particle[key][active],
+                                   full.per_particle[key][active]), key
     assert np.array_equal(state.acceleration[inactive], kept_acceleration[inactive])
     assert np.array_equal(state.dudt[inactive], kept_dudt[inactive])
 

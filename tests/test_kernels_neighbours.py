@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import quad
 
 from spf.kernels import KERNELS, kernel_dwdr_array, kernel_id, kernel_w_array
-from spf.neighbours import brute_force_pairs, neighbour_list
+from spf.neighbours import brute_force_pairs, neighbour_list, row_pairs
 from spf.particles import Box
 
 KERNEL_NORMALISATION_TOLERANCE = 1e-6  # issue 2: integral of W over space = 1 to 1e-6
@@ -92,6 +92,42 @@ def test_neighbour_list_matches_brute_force(periodic):
     one_sided = (r < radius[:, None]).sum(axis=1) - 1
     assert np.array_equal(gather_count, one_sided)
     assert np.array_equal(np.sort(order), np.arange(len(position)))
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+@pytest.mark.parametrize("spread", ["mixed", "log-uniform", "uniform"])
+def test_row_pairs_match_brute_force_on_their_rows_only(periodic, spread):
+    """The rows of a subset, from the grids per level of R: each the full list's row (r_ij <
+    max(R_i, R_j), no duplicates), every other row empty; R spread two ways (a 10x clump
+    and medium; log-uniform over 30x, so that many levels hold few particles) and not at all."""
+    rng = np.random.default_rng(7)
+    position, radius = _mixed_particles(rng, 700, periodic)
+    if spread == "log-uniform":
+        radius = 0.012 * np.exp(rng.uniform(0.0, np.log(30.0), radius.size))
+    elif spread == "uniform":
+        radius = np.full(radius.size, 0.09)
+    box = Box((1.0, 1.0, 1.0)) if periodic else Box(None, periodic=False)
+    rows = np.sort(rng.choice(len(position), 250, replace=False))
+    offsets, index = row_pairs(position, radius, box, rows)
+    # with room given per row (one pass), too little for some rows: the same list
+    room = np.diff(offsets)[rows] + rng.integers(-3, 4, rows.size)
+    one_pass = row_pairs(position, radius, box, rows, capacity=np.maximum(room, 0))
+    assert np.array_equal(one_pass[0], offsets) and np.array_equal(one_pass[1], index)
+    expected = brute_force_pairs(position, radius, box)
+    expected[np.setdiff1d(np.arange(len(position)), rows)] = False
+    found = np.zeros_like(expected)
+    for i in range(len(position)):
+        neighbours = index[offsets[i]:offsets[i + 1]]
+        assert len(np.unique(neighbours)) == len(neighbours), f"duplicate neighbours of {i}"
+        found[i, neighbours] = True
+    assert np.array_equal(found, expected)
+    assert offsets[-1] == expected.sum() and expected.sum() > 0
+
+
+def test_row_pairs_refuse_a_search_radius_beyond_half_the_box():
+    position = np.random.default_rng(0).random((50, 3))
+    with pytest.raises(ValueError, match="exceeds half the periodic box"):
+        row_pairs(position, np.full(50, 0.6), Box((1.0, 1.0, 1.0)), np.arange(5))
 
 
 def test_neighbour_list_matches_kdtree_non_cubic_box():

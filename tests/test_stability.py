@@ -14,9 +14,12 @@ from comparisons.harness.runner import resolve_params
 from comparisons.harness.verify import _run_case
 from spf.errors import NumericalBreakdown
 from spf.integrator import State, run
-from spf.particles import Box, Particles
+from spf.particles import Box, Particles, wrap_positions
 from spf.physics import Conservation, Hydro
 from spf.stability import check_energy, check_state, total_energy
+
+# A sum of 1000 positive terms in another order: a few ulps of the total (1e-13 leaves ~500).
+SUM_ORDER_ROUND_OFF = 1e-13
 
 
 def _noisy_box(n=600, seed=3):
@@ -220,3 +223,27 @@ def test_the_stress_tier_lists_a_sweep_per_symmetrisation_and_the_named_cases():
     assert "strong shock P0=1e-10" in cases(get_scene("sedov"), "stress")
     assert cases(get_scene("glass"), "stress") == {}  # a scene without stress cases
     assert cases(get_scene("clump_relax"), "stress") == {}
+
+
+def test_total_energy_is_the_sum_of_kinetic_and_internal():
+    rng = np.random.default_rng(5)
+    n = 1000
+    mass, u, v = rng.random(n), rng.random(n), rng.standard_normal((n, 3))
+    p = Particles(rng.random((n, 3)), v, mass, u)
+    expected = float(np.sum(mass * u) + 0.5 * np.sum(mass[:, None] * v ** 2))
+    assert total_energy(p) == pytest.approx(expected, rel=SUM_ORDER_ROUND_OFF)
+
+
+def test_wrapping_into_the_box_is_np_mod_bit_for_bit():
+    """The one-pass wrap gives np.mod's values (also at 0, -0, L, -L and a hair below 0 or L,
+    which np.mod returns as exactly L and the wrap folds to 0)."""
+    rng = np.random.default_rng(0)
+    lengths = np.array([1.0, 2.5, 0.7])
+    x = rng.normal(0.0, 3.0, (5000, 3))
+    for k, special in enumerate((0.0, -0.0, -1e-18, 1e-300, 1.0, -1.0, 1.0 - 1e-16)):
+        x[10 * k:10 * k + 10] = special * (lengths if abs(special) >= 1e-16 else 1.0)
+    x[80:90] = rng.random((10, 3)) * lengths  # already inside
+    expected = np.mod(x, lengths)
+    expected[expected >= lengths] = 0.0
+    wrapped = wrap_positions(x.copy(), Box(tuple(lengths)))
+    assert np.array_equal(wrapped.view(np.int64), expected.view(np.int64))
