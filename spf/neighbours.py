@@ -60,14 +60,22 @@ def build_cell_list(position, origin, cell_size, ncell):
     n = position.shape[0]
     total = ncell[0] * ncell[1] * ncell[2]
     cell_of = np.empty(n, dtype=np.int64)
-    cell_start = np.zeros(total + 1, dtype=np.int64)
     for i in range(n):
         cx = _cell_index(position[i, 0], origin[0], cell_size[0], ncell[0])
         cy = _cell_index(position[i, 1], origin[1], cell_size[1], ncell[1])
         cz = _cell_index(position[i, 2], origin[2], cell_size[2], ncell[2])
-        c = (cx * ncell[1] + cy) * ncell[2] + cz
-        cell_of[i] = c
-        cell_start[c + 1] += 1
+        cell_of[i] = (cx * ncell[1] + cy) * ncell[2] + cz
+    return _sorted_by_cell(cell_of, total)
+
+
+@njit(cache=True)
+def _sorted_by_cell(cell_of, total):
+    """Counting sort of particles by their cell numbers: (cell_start, order), order listing the
+    particles cell by cell (each cell's in index order)."""
+    n = cell_of.shape[0]
+    cell_start = np.zeros(total + 1, dtype=np.int64)
+    for i in range(n):
+        cell_start[cell_of[i] + 1] += 1
     for c in range(total):
         cell_start[c + 1] += cell_start[c]
     cursor = cell_start[:-1].copy()
@@ -434,24 +442,13 @@ def _level_cell_sort(position, radius, r_min, origin, cell_sizes, ncells, cell_b
     n = position.shape[0]
     n_levels = cell_bases.shape[0]
     cell_of = np.empty(n, dtype=np.int64)
-    cell_start = np.zeros(total + 1, dtype=np.int64)
     for i in range(n):
         lv = _level(radius[i], r_min, n_levels)
         cx = _cell_index(position[i, 0], origin[0], cell_sizes[lv, 0], ncells[lv, 0])
         cy = _cell_index(position[i, 1], origin[1], cell_sizes[lv, 1], ncells[lv, 1])
         cz = _cell_index(position[i, 2], origin[2], cell_sizes[lv, 2], ncells[lv, 2])
-        c = cell_bases[lv] + (cx * ncells[lv, 1] + cy) * ncells[lv, 2] + cz
-        cell_of[i] = c
-        cell_start[c + 1] += 1
-    for c in range(total):
-        cell_start[c + 1] += cell_start[c]
-    cursor = cell_start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        c = cell_of[i]
-        order[cursor[c]] = i
-        cursor[c] += 1
-    return cell_start, order
+        cell_of[i] = cell_bases[lv] + (cx * ncells[lv, 1] + cy) * ncells[lv, 2] + cz
+    return _sorted_by_cell(cell_of, total)
 
 
 @njit(cache=True, inline="always")

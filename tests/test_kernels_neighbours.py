@@ -71,6 +71,16 @@ def _mixed_particles(rng, n, periodic):
     return position, radius
 
 
+def _found(offsets, index, n):
+    """The pair list as an n x n matrix, after checking that no row lists a neighbour twice."""
+    found = np.zeros((n, n), dtype=bool)
+    for i in range(n):
+        neighbours = index[offsets[i]:offsets[i + 1]]
+        assert len(np.unique(neighbours)) == len(neighbours), f"duplicate neighbours of {i}"
+        found[i, neighbours] = True
+    return found
+
+
 @pytest.mark.parametrize("periodic", [True, False])
 def test_neighbour_list_matches_brute_force(periodic):
     rng = np.random.default_rng(42)
@@ -78,12 +88,7 @@ def test_neighbour_list_matches_brute_force(periodic):
     box = Box((1.0, 1.0, 1.0)) if periodic else Box(None, periodic=False)
     offsets, index, gather_count, order = neighbour_list(position, radius, box)
     expected = brute_force_pairs(position, radius, box)
-    found = np.zeros_like(expected)
-    for i in range(len(position)):
-        neighbours = index[offsets[i]:offsets[i + 1]]
-        assert len(np.unique(neighbours)) == len(neighbours), f"duplicate neighbours of {i}"
-        found[i, neighbours] = True
-    assert np.array_equal(found, expected)
+    assert np.array_equal(_found(offsets, index, len(position)), expected)
     # gather counts are the one-sided r < R_i counts
     d = position[:, None, :] - position[None, :, :]
     if periodic:
@@ -115,12 +120,7 @@ def test_row_pairs_match_brute_force_on_their_rows_only(periodic, spread):
     assert np.array_equal(one_pass[0], offsets) and np.array_equal(one_pass[1], index)
     expected = brute_force_pairs(position, radius, box)
     expected[np.setdiff1d(np.arange(len(position)), rows)] = False
-    found = np.zeros_like(expected)
-    for i in range(len(position)):
-        neighbours = index[offsets[i]:offsets[i + 1]]
-        assert len(np.unique(neighbours)) == len(neighbours), f"duplicate neighbours of {i}"
-        found[i, neighbours] = True
-    assert np.array_equal(found, expected)
+    assert np.array_equal(_found(offsets, index, len(position)), expected)
     assert offsets[-1] == expected.sum() and expected.sum() > 0
 
 
