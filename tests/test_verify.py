@@ -127,3 +127,27 @@ def test_dask_executor_gives_the_same_rows(small_report, tmp_path):
                **QUIET)
     assert (tmp_path / "dask" / "results.csv").read_text() == (out / "results.csv").read_text()
     assert (tmp_path / "dask" / "gravity_forces" / "plummer_1000" / "metrics.json").exists()
+
+
+def test_several_tiers_make_one_plan_without_running_a_model_twice(tmp_path):
+    quick, _ = verify_module.plan("quick", SMALL, tmp_path)
+    full, _ = verify_module.plan("full", SMALL, tmp_path)
+    both, _ = verify_module.plan(("quick", "full"), SMALL, tmp_path)
+    # gravity_forces' quick cases are two of its four full ones (the same parameters)
+    assert [c.name for c in both] == [c.name for c in quick] + [
+        c.name for c in full if c.name not in {q.name for q in quick}]
+    assert len(both) == len(full) < len(quick) + len(full)
+    assert verify_module.plan("quick+full", SMALL, tmp_path)[0] == both
+    assert verify_module.tier_label(["quick", "full"]) == "quick+full"
+    with pytest.raises(ValueError, match="'fast'"):
+        verify_module.tier_list("quick+fast")
+
+
+def test_a_report_of_two_tiers_reuses_the_runs_they_share(small_report, tmp_path):
+    _, out = small_report
+    outcome = verify(("quick", "full"), SMALL, stored_only=True, source=out,
+                     out_dir=tmp_path / "both", **QUIET)
+    table = pd.read_csv(tmp_path / "both" / "results.csv")
+    assert set(table["case"]) == {"plummer_1000", "hernquist_1000"}  # full's others: not run
+    assert outcome.status == SOME_FAILED and "2 cases not run" in outcome.message
+    assert json.loads((tmp_path / "both" / "summary.json").read_text())["tier"] == "quick+full"

@@ -156,7 +156,7 @@ def _verify(args):
     from .verify import StoredRunError, verify
 
     try:
-        outcome = verify(args.tier, args.only, args.out, resume=args.resume,
+        outcome = verify(args.tier or ["quick"], args.only, args.out, resume=args.resume,
                          stored_only=args.stored_only, source=args.source, jobs=args.jobs,
                          executor=args.executor, scheduler=args.scheduler)
     except StoredRunError as error:
@@ -322,12 +322,15 @@ def build_parser():
                             "and the hash of the code that made it match. Exit code 0 if "
                             "every check passed, 1 if one failed or a case is missing, "
                             "2 if the tier ran no checks.")
-    p.add_argument("--tier", choices=("quick", "full", "stress", "ablation"), default="quick",
-                   help="quick: low resolution, minutes; full: resolution ladders and the "
-                        "paper's models, hours; stress: numerical stability; ablation: the "
-                        "drag suite's unstated choices")
+    p.add_argument("--tier", choices=("quick", "full", "stress", "ablation"), action="append",
+                   help="quick (default): low resolution, minutes; full: resolution ladders "
+                        "and the paper's models, hours; stress: numerical stability; "
+                        "ablation: the drag suite's unstated choices. Repeat it for one "
+                        "report of several tiers (--tier full --tier ablation: "
+                        "reports/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
-    p.add_argument("--out", metavar="DIR", help="output folder (default reports/TIER)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default reports/TIER, or "
+                   "reports/TIER+TIER for several)")
     p.add_argument("--resume", action="store_true",
                    help="reuse finished cases in DIR whose stored parameters match (the full "
                         "tier takes hours; an interrupted run picks up where it stopped)")

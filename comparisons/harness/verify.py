@@ -15,6 +15,12 @@ names it.
 Cases are independent: ``jobs`` > 1 runs them in that many processes (one numba thread each),
 and ``executor="dask"`` sends them to a dask.distributed scheduler; the rows are the same
 whichever way they ran.
+
+Several tiers make one report (``tier=("full", "ablation")``, ``spf verify --tier full --tier
+ablation``): the cases of each, in order, where a case whose resolved parameters repeat one
+already listed for its scene is left out (it would be the same run twice: the same model and
+seed counted as two realisations). The report and its default folder are named
+"full+ablation".
 """
 
 import json
@@ -109,11 +115,42 @@ class Case:
     status: str = ""  # "ran", "reused", or why it was not run
 
 
+def tier_list(tier):
+    """The tiers of a report, a tuple: ``tier`` is a name, names joined by "+", or a sequence
+    of names."""
+    tiers = tuple(tier.split("+")) if isinstance(tier, str) else tuple(tier)
+    for name in tiers:
+        if name not in TIERS:
+            raise ValueError(f"unknown tier {name!r}; tiers: {', '.join(TIERS)}")
+    if not tiers:
+        raise ValueError(f"no tier given; tiers: {', '.join(TIERS)}")
+    return tuple(dict.fromkeys(tiers))
+
+
+def tier_label(tier):
+    """One name for the report of one or several tiers: "full", "full+ablation"."""
+    return "+".join(tier_list(tier))
+
+
 def plan(tier, only, folder):
+    """The cases of the tier (or tiers, in order, a repeated model left out) of the scenes."""
     names = list(only) if only else scene_names()
     scenes = [get_scene(name) for name in names]  # fail on a bad name before any work
-    return [Case(scene, case, dict(overrides), folder / scene.NAME / case_folder(case))
-            for scene in scenes for case, overrides in cases(scene, tier).items()], scenes
+    planned, seen = [], {}
+    for scene in scenes:
+        for name in tier_list(tier):
+            for case, overrides in cases(scene, name).items():
+                run_dir = folder / scene.NAME / case_folder(case)
+                key = (scene.NAME, json.dumps(plain(params_dict(resolve_params(scene, overrides))),
+                                              sort_keys=True))
+                if key in seen:
+                    continue  # the same model again (another tier's name for it)
+                if run_dir in seen.values():
+                    raise ValueError(f"{scene.NAME}: two cases of the tiers {tier_label(tier)} "
+                                     f"share the folder {run_dir.name} with different parameters")
+                seen[key] = run_dir
+                planned.append(Case(scene, case, dict(overrides), run_dir))
+    return planned, scenes
 
 
 def _run_case(scene_name, case, overrides, run_dir, threads=None):
@@ -230,9 +267,9 @@ def result_row(scene, check, default_case=""):
 
 def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resume=False,
            stored_only=False, source=None, jobs=1, executor="local", scheduler=None):
-    """Run (or reuse) every case of the tier, judge it and write the report; an Outcome."""
-    if tier not in TIERS:
-        raise ValueError(f"unknown tier {tier!r}; tiers: {', '.join(TIERS)}")
+    """Run (or reuse) every case of the tier (or tiers) and judge it and write the report; an
+    Outcome."""
+    tier = tier_label(tier)  # fails on an unknown name
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid: {', '.join(EXECUTORS)}")
     default = Path("reports") / tier
@@ -393,8 +430,8 @@ def provenance_lines(runs, wall, tier=None, scenes=None, span=None):
                      f"(run.log time stamps): {elapsed:.0f} s ({elapsed / 3600:.2f} h) end to end")
     if scenes is not None and tier is not None:
         chosen = {scene.NAME for scene in scenes}
-        left_out = [name for name in scene_names()
-                    if name not in chosen and cases(get_scene(name), tier)]
+        left_out = [name for name in scene_names() if name not in chosen
+                    and any(cases(get_scene(name), t) for t in tier_list(tier))]
         if left_out:
             lines.append(f"scenes of the {tier} tier not in this report (`--only`): "
                          + ", ".join(left_out))
