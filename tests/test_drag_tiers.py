@@ -206,6 +206,16 @@ def test_ablation_rows_and_matrix_follow_the_settings():
     text = drag_decelerating.tier_markdown(summaries)
     assert "clump_preparation=contrast100" in text and "default settings" in text
     assert "1.61 +- " in text  # log10 41 with the realisations' error
+    # the first page's ablation claim: where each claim holds, outside the headline's counts
+    from comparisons.drag.claims import ablation_claim
+
+    result_rows = [dict(check.row(), case="tier") for check in rows.values()]
+    (made,) = ablation_claim(result_rows, ablation.DECELERATING_CLAIMS, "drag_decelerating")
+    remora_label = ablation.DECELERATING_CLAIMS[0].label
+    assert f"{remora_label}: clump_preparation=contrast100;" in made.measured
+    assert made.verdict == "INFO"
+    assert ablation_claim([r for r in result_rows if not r["check"].startswith("ablation [")],
+                          ablation.DECELERATING_CLAIMS, "drag_decelerating") == []
 
 
 def test_ablation_cases_span_settings_models_and_realisations():

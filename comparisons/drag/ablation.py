@@ -131,6 +131,29 @@ def claiming(all_runs):
     return [run for run in all_runs if run.params.get("compare_with_paper", True)]
 
 
+def _holds(verdict):
+    return verdict is not None and bool(verdict)  # (numpy's bools too)
+
+
+def outcomes(passed, claims):
+    """Per claim whose models ran: (claim, the settings under which it holds, as their labels
+    "key=value"), "defaults" first when it holds there. ``passed`` maps each tier row's check name to its verdict
+    (True, False or None)."""
+    settings = sorted({name.split("]: ", 1)[0] + "]" for name in passed
+                       if name.startswith("ablation [")})
+    found = []
+    for claim in claims:
+        tried = [s for s in settings if f"{s}: {claim.check}" in passed]
+        if claim.check not in passed and not tried:
+            continue  # the claim's models did not run
+        holding = [s[len("ablation ["):-1] for s in tried
+                   if _holds(passed[f"{s}: {claim.check}"])]
+        if _holds(passed.get(claim.check)):
+            holding = ["defaults", *holding]
+        found.append((claim, holding))
+    return found
+
+
 def ablation_name(setting, check, default=None):
     """The row name of a claim's check at a setting: only the axes it changes are named."""
     return f"ablation [{cases.setting_label(dict(setting), default)}]: {check}"

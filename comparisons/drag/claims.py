@@ -9,7 +9,7 @@ from reference import tittley2001 as paper
 
 from ..harness.claims import PAPER, figure_of, from_rows, row_value, select
 from ..harness.formatting import number, value_with_error
-from . import cases
+from . import ablation, cases
 
 PRIMARY = f"T = {cases.PRIMARY_T:.0e} K"
 
@@ -35,6 +35,23 @@ def _case_figure(summaries, **parameters):
         if p.get("glass_seed", 0) == 0 and all(p.get(k) == v for k, v in parameters.items()):
             return figure_of(summaries, s["case"])
     return None, ""
+
+
+def ablation_claim(rows, claims, scene):
+    """One INFO claim (outside the headline's counts): for each paper claim the ablation
+    follows, the option settings under which spf reproduces it, from the matrix's rows."""
+    tier = {r["check"]: r for r in rows if r["case"] == "tier"}
+    varied = [r for name, r in tier.items() if name.startswith("ablation [")]
+    if not varied:
+        return []
+    found = ablation.outcomes({k: r["passed"] for k, r in tier.items()}, claims)
+    measured = "; ".join(f"{claim.label}: {', '.join(holding) if holding else 'none'}"
+                         for claim, holding in found)
+    return [from_rows(PAPER, "ablation: the engine options (one at a time) under which the "
+                      "claims spf misses hold", [{**r, "kind": "info"} for r in varied], scene,
+                      reference="each claim's paper value (the matrix in this scene's section)",
+                      measured=measured, note="measurements of the alternatives, not verdicts: "
+                      "not counted in the headline")]
 
 
 def fixed_claims(summaries, rows, scene):
@@ -105,7 +122,7 @@ def fixed_claims(summaries, rows, scene):
                              measured="; ".join(f"{r['check'].split('at ')[-1]}: "
                                                 f"{value_with_error(r['measured'], r['tolerance'])}"
                                                 for r in plateau if "R_eff/h_ij at" in r["check"])))
-    return out
+    return out + ablation_claim(rows, ablation.FIXED_CLAIMS, scene)
 
 
 TABLE_MACHS = ("1/3", "1", "2")
@@ -174,4 +191,4 @@ def decelerating_claims(summaries, rows, scene):
                              "estimate? (gather density)", gather, scene,
                              reference="the paper ties them to the symmetrised density "
                                        "(sec. 5.2.1)", measured=row_value(gather[0])))
-    return out
+    return out + ablation_claim(rows, ablation.DECELERATING_CLAIMS, scene)

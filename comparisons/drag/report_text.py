@@ -87,23 +87,12 @@ def _run_length(rows):
 def _ablation_conclusions(rows, claims):
     """Per claim: the settings under which it passes, and the claims none reproduces."""
     tier = _tier(rows)
-    settings = sorted({name.split("]: ", 1)[0] + "]" for name in tier
-                       if name.startswith("ablation [")})
-    if not settings:
+    if not any(name.startswith("ablation [") for name in tier):
         return ""
-    lines = []
-    never = []
-    for claim in claims:
-        default = tier.get(claim.check)
-        tried = [r for s in settings if (r := tier.get(f"{s}: {claim.check}")) is not None]
-        if default is None and not tried:
-            continue  # the claim's models did not run
-        passing = [s for s in settings
-                   if (r := tier.get(f"{s}: {claim.check}")) is not None and r.passed]
-        if default is not None and default.passed:
-            passing = ["[defaults]", *passing]
-        if passing:
-            lines.append(f"{claim.label}: reproduced under {', '.join(passing)}.")
+    lines, never = [], []
+    for claim, holding in ablation.outcomes({k: r.passed for k, r in tier.items()}, claims):
+        if holding:
+            lines.append(f"{claim.label}: reproduced under {', '.join(holding)}.")
         else:
             never.append(claim.label)
     if never:
