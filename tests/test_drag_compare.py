@@ -41,3 +41,40 @@ def test_compare_runs_the_grid_writes_its_files_and_exits_1_on_a_failed_row(tmp_
     assert main(["compare", "--scene", "glass", "--vary", "seed", "--out",
                  str(tmp_path / "bad")]) == 2
     assert not (tmp_path / "bad").exists()
+
+
+def test_compare_judges_the_grid_across_its_runs_when_the_scene_can(tmp_path, monkeypatch):
+    """A scene with tier_checks (the drag suite's ratios over realisations, say) gets them over
+    all the grid's runs: point "across the grid" in comparison.csv, a section of
+    comparison.md, and their verdicts in the exit status."""
+    from types import SimpleNamespace
+
+    from comparisons.common import checks
+    from comparisons.harness import compare as compare_module
+
+    seen = []
+
+    def tier_checks(summaries):
+        seen.append([int(s["overrides"]["x"]) for s in summaries])  # (the axis gives text)
+        mean = sum(seen[-1]) / len(summaries)
+        return [checks.upper_bound("mean x over the grid", mean, 1.4, "", "test")]
+
+    scene = SimpleNamespace(NAME="fake", tier_checks=tier_checks,
+                            tier_markdown=lambda summaries: f"{len(summaries)} runs seen")
+
+    def run_scene(scene, overrides, out, case=None, write_snapshots=False):
+        row = checks.upper_bound("x small", int(overrides["x"]), 5, "", "test")
+        return None, [row], {"case": case, "wall_s": 0.0, "checks": [row.row()]}
+
+    monkeypatch.setattr(compare_module, "get_scene", lambda name: scene)
+    monkeypatch.setattr(compare_module, "resolve_params", lambda scene, o: o)
+    monkeypatch.setattr(compare_module, "estimate_cost", lambda scene, p: None)
+    monkeypatch.setattr(compare_module, "run_scene", run_scene)
+    ok, out = compare_module.compare("fake", [parse_axis("x=1,2")], out_dir=tmp_path / "c",
+                                     log=lambda *_: None)
+    assert seen == [[1, 2]] and not ok  # every run passes; the mean 1.5 > 1.4 fails
+    table = pd.read_csv(out / "comparison.csv")
+    across = table[table["point"] == compare_module.ACROSS]
+    assert list(across["check"]) == ["mean x over the grid"] and not across["passed"].iloc[0]
+    text = (out / "comparison.md").read_text()
+    assert "## Across the grid" in text and "2 runs seen" in text and "**FAIL**" in text

@@ -9,7 +9,12 @@ realisations. The grid is the product of the axes; every point runs once with th
 - ``comparison.md``: checks as rows, grid points as columns; when an axis varies only seeds
   (keys ending in ``seed``) the mean and standard error over it are added per point of the
   other axes;
-- ``comparison.png``: each check's measured value per point, normalised to the first.
+- ``comparison.png``: each check's measured value per point, normalised to the first;
+- when the scene judges runs across cases (its ``tier_checks``, e.g. the drag suite's ratios
+  and realisation means, the ablation matrix), those rows over all the grid's runs, as point
+  "across the grid" in comparison.csv and a section of comparison.md: a grid of a setting
+  spf verify's tiers do not list (a combination of ablation options, say) is judged as a tier
+  would judge it.
 
 ``spf compare-symmetrisation`` is the one-axis case ``--vary symmetrisation=...``.
 """
@@ -98,7 +103,7 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
     if refusals:
         raise SceneError(refusals)
     out = Path(out_dir or Path("runs") / f"compare_{scene_name}")
-    rows, walls, ok = [], {}, True
+    rows, walls, ok, summaries = [], {}, True, []
     with RunFolder(out, {"scene": scene.NAME, "case": owner},
                    "clear" if overwrite else "refuse") as folder:
         for label, point in points:
@@ -110,13 +115,23 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
             ok = ok and all_passed(checks)
             for c in checks:
                 rows.append({"point": label, **point, **c.row()})
-        _write(rows, points, axes, walls, ok, overrides, out, scene_name)
+            summaries.append({**summary, "overrides": {**overrides, **point}})
+        across = scene.tier_checks(summaries) if hasattr(scene, "tier_checks") else []
+        ok = ok and all_passed(across)
+        rows += [{"point": ACROSS, **c.row()} for c in across]
+        text = scene.tier_markdown(summaries) if hasattr(scene, "tier_markdown") else ""
+        _write(rows, points, axes, walls, ok, overrides, out, scene_name, text)
     return ok, out
 
 
-def _write(rows, points, axes, walls, ok, overrides, out, scene_name):
-    table = pd.DataFrame(rows)
-    write_atomic(out / "comparison.csv", table.to_csv(index=False))
+ACROSS = "across the grid"  # the point label of the scene's rows over all the grid's runs
+
+
+def _write(rows, points, axes, walls, ok, overrides, out, scene_name, across_text=""):
+    everything = pd.DataFrame(rows)
+    write_atomic(out / "comparison.csv", everything.to_csv(index=False))
+    table = everything[everything["point"] != ACROSS]
+    across = everything[everything["point"] == ACROSS]
     labels = [label for label, _ in points]
     wide = table.pivot_table(index="check", columns="point", values="measured",
                              aggfunc="first", sort=False)[labels]
@@ -138,9 +153,24 @@ def _write(rows, points, axes, walls, ok, overrides, out, scene_name):
             cells.append(f"{value:.5g}{mark}")
         lines.append(f"| {check} | " + " | ".join(cells) + " |")
     lines += _seed_summary(table, axes)
+    if len(across) or across_text:
+        lines += ["", "## Across the grid (the scene's rows over all its runs, as spf verify "
+                  "makes them for a tier)", ""]
+        if len(across):
+            lines += ["| check | measured | tolerance | result |", "|---|---|---|---|"]
+            lines += [f"| {r.check} | {r.measured:.5g} | {r.tolerance:.3g} | "
+                      f"{_verdict(r.passed, r.kind)} |" for r in across.itertuples()]
+        if across_text:
+            lines += ["", across_text]
     lines += ["", "![comparison](comparison.png)", ""]
     write_atomic(out / "comparison.md", "\n".join(lines))
     _figure(wide, labels, out / "comparison.png", scene_name)
+
+
+def _verdict(passed, kind):
+    if kind == "info" or passed is None or passed != passed:
+        return "info"
+    return "PASS" if passed else "**FAIL**"
 
 
 def _seed_summary(table, axes):
