@@ -178,12 +178,14 @@ def swift_build(snapshot):
                           "Compiler Name", "Compiler Version", "CFLAGS") if k in code}
 
 
-def run_spf(scene_name, resolution, work, threads):
+def run_spf(scene_name, resolution, work, threads, sets=()):
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
     out = work / "spf"
     shutil.rmtree(out, ignore_errors=True)
     command = [sys.executable, "-m", "comparisons.harness.cli", "run", scene_name,
                "--set", f"resolution={resolution}", "--out", str(out)]
+    for key, value in sets:
+        command += ["--set", f"{key}={value}"]
     record = timed_process(command, Path(__file__).resolve().parent.parent, env,
                            work / "spf.log")
     if record["returncode"] not in (0, 1):  # 1: some check failed, the run itself finished
@@ -191,7 +193,9 @@ def run_spf(scene_name, resolution, work, threads):
     summary = json.loads((out / "metrics.json").read_text())
     snapshots = sorted(out.glob("snapshot_*.hdf5"))
     record.update(steps=summary["steps"], n_particles=summary["n_particles"],
-                  particle_updates=summary["steps"] * summary["n_particles"],
+                  particle_updates=summary.get("particle_updates")
+                  or summary["steps"] * summary["n_particles"],
+                  time_stepping=summary.get("time_stepping", "global"),
                   loop_wall_s=summary["wall_s"], git_revision=summary["git_revision"],
                   initial=str(snapshots[0]), final=str(snapshots[-1]))
     return record
@@ -270,15 +274,15 @@ def _scrub(value):
     return _map_strings(value, scrub)
 
 
-def side_by_side(problem, swift, work, repeats, threads):
+def side_by_side(problem, swift, work, repeats, threads, sets=()):
     scene_name, resolution = PROBLEMS[problem]
     scene = get_scene(scene_name)
-    p = resolve_params(scene, {"resolution": resolution})
+    p = resolve_params(scene, {"resolution": resolution, **dict(sets)})
     runs = {"spf": [], "swift": []}
     for repeat in range(repeats):
         folder = work / problem / f"repeat{repeat}"
         folder.mkdir(parents=True, exist_ok=True)
-        spf_run = run_spf(scene_name, resolution, folder, threads)
+        spf_run = run_spf(scene_name, resolution, folder, threads, sets)
         swift_run = run_swift(swift, scene_name, p, spf_run["initial"], folder, threads)
         for code, run in (("spf", spf_run), ("swift", swift_run)):
             run["time"], run["errors"] = judge(scene, p, spf_run["initial"], run["final"])
@@ -287,6 +291,7 @@ def side_by_side(problem, swift, work, repeats, threads):
                   f"{run['cpu_s']:.1f} s, {run['steps']} steps, load "
                   f"{run['load_before'][0]} -> {run['load_after'][0]}", flush=True)
     return {"problem": problem, "scene": scene_name, "resolution": resolution,
+            "spf_sets": dict(sets),
             "n_particles": runs["spf"][0]["n_particles"], "threads": threads,
             "cores": os.cpu_count(), "t_end": p.t_end,
             "spf_parameters": {f.name: getattr(p, f.name) for f in dataclasses.fields(p)},
@@ -364,11 +369,12 @@ def targets(record):
               if record["problem"] in TARGET_CPU_RATIO else "No issue-11 target at this size")
     if ratio > 1.0:
         target += (". What limits it most: " + (
-            "the number of particle updates (spf's global step against SWIFT's time bins)"
+            "the number of particle updates (spf's steps against SWIFT's time bins)"
             if updates > per_update else "the CPU time per particle update"))
     return met, (f"{target}. CPU ratio "
                  f"{ratio:.2f}" + (f" ({ratio / limit:.2f}x over)" if ratio > limit else "")
-                 + f" = {updates:.2f} (particle updates: spf {s['steps']} global steps, SWIFT "
+                 + f" = {updates:.2f} (particle updates: spf {s['steps']} "
+                 f"{'substeps of its time bins' if s.get('time_stepping') == 'individual' else 'global steps'}, SWIFT "
                  f"{w['steps']} steps of its time bins) x {per_update:.2f} (CPU per particle "
                  f"update); {text}.")
 
@@ -391,13 +397,13 @@ def markdown(records):
         met, _ = targets(record)
         target = (("met" if met else "missed") + f" (<= {TARGET_CPU_RATIO[record['problem']]:g})"
                   if record["problem"] in TARGET_CPU_RATIO else "-")
-        lines.append(f"| {record['problem']} | {record['n_particles']:,} | {ratio:.2f} | "
+        lines.append(f"| {_label(record)} | {record['n_particles']:,} | {ratio:.2f} | "
                      f"{updates:.2f} | {ratio / updates:.2f} | {target} |")
     lines.append("")
     for record in records:
         s, w = record["best"]["spf"], record["best"]["swift"]
         build = record["swift_build"]
-        lines += [f"## {record['problem']}: {record['scene']}, resolution {record['resolution']}"
+        lines += [f"## {_label(record)}: {record['scene']}, resolution {record['resolution']}"
                   f" ({record['n_particles']:,} particles, t = {record['t_end']:g})", "",
                   f"{record['date']}; {record['cores']} cores, {record['threads']} threads each; "
                   f"spf {record['spf_revision']}; SWIFT {build.get('Code Version', '?')} "
@@ -425,14 +431,25 @@ def markdown(records):
     return "\n".join(lines) + "\n"
 
 
+def _label(record):
+    """The problem, with spf's settings when a record has any (sedov64 time_stepping=individual)."""
+    sets = record.get("spf_sets") or {}
+    return " ".join([record["problem"], *(f"{k}={v}" for k, v in sets.items())])
+
+
 def _load(best_run):
     before, after = best_run["load_at_best"]
     return " -> ".join("/".join(f"{x:.2f}" for x in load) for load in (before, after))
 
 
 def _problem_order(path):
-    name = path.stem.removeprefix("side_by_side_")
-    return list(PROBLEMS).index(name) if name in PROBLEMS else len(PROBLEMS)
+    name = path.stem.removeprefix("side_by_side_").split("_", 1)[0]
+    return (list(PROBLEMS).index(name) if name in PROBLEMS else len(PROBLEMS), path.stem)
+
+
+def record_name(problem, sets):
+    """side_by_side_PROBLEM[_KEY-VALUE...]: a record per problem and spf setting."""
+    return "_".join([f"side_by_side_{problem}", *(f"{k}-{v}" for k, v in sets)])
 
 
 def main(argv=None):
@@ -445,6 +462,9 @@ def main(argv=None):
                         help="scratch folder for the runs (snapshots are large)")
     parser.add_argument("--repeats", type=int, default=2, help="runs per code (minimum kept)")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="a parameter of spf's runs (e.g. time_stepping=individual); the "
+                             "record is named after it")
     parser.add_argument("--markdown-only", action="store_true",
                         help="run nothing: rewrite side_by_side.md from the JSON files in --out")
     args = parser.parse_args(argv)
@@ -455,13 +475,19 @@ def main(argv=None):
     print(f"{os.cpu_count()} cores; load average {load_average()}", flush=True)
     if args.problems:
         warm_up(sorted({PROBLEMS[q][0] for q in args.problems}), args.work.resolve(), args.threads)
+    sets = []
+    for text in args.set:
+        key, equals, value = text.partition("=")
+        if not equals or not key:
+            parser.error(f"--set {text!r}: expected KEY=VALUE")
+        sets.append((key, value))
     for problem in args.problems:
         record = side_by_side(problem, args.swift.resolve(), args.work.resolve(), args.repeats,
-                              args.threads)
+                              args.threads, sets)
         record = portable(record, ((str(args.work.resolve()), "WORK"),
                                    (str(args.swift.resolve().parent), "SWIFT_BUILD"),
                                    (sys.executable, "python")))
-        write_json(args.out / f"side_by_side_{problem}.json", record)
+        write_json(args.out / f"{record_name(problem, sets)}.json", record)
         print(markdown([record]), flush=True)
     records = []
     for path in sorted(args.out.glob("side_by_side_*.json"), key=_problem_order):
