@@ -364,6 +364,7 @@ def targets(record):
     verdict = "MET" if met else "MISSED"
     # CPU ratio = (particle updates ratio) x (CPU per update ratio): which of the two limits it.
     updates = s["particle_updates"] / w["particle_updates"]
+    individual = (record.get("spf_sets") or {}).get("time_stepping") == "individual"
     per_update = ratio / updates
     target = (f"Target CPU spf/SWIFT <= {limit:g} at no worse accuracy: {verdict}"
               if record["problem"] in TARGET_CPU_RATIO else "No issue-11 target at this size")
@@ -374,7 +375,7 @@ def targets(record):
     return met, (f"{target}. CPU ratio "
                  f"{ratio:.2f}" + (f" ({ratio / limit:.2f}x over)" if ratio > limit else "")
                  + f" = {updates:.2f} (particle updates: spf {s['steps']} "
-                 f"{'substeps of its time bins' if s.get('time_stepping') == 'individual' else 'global steps'}, SWIFT "
+                 f"{'substeps of its time bins' if individual else 'global steps'}, SWIFT "
                  f"{w['steps']} steps of its time bins) x {per_update:.2f} (CPU per particle "
                  f"update); {text}.")
 
