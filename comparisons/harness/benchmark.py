@@ -217,8 +217,10 @@ def startup_benchmark():
 
 
 def main(tiles=3, startup=False, out=None, scaling=False, p3m=True, steps=True):
-    result = {"threads": get_num_threads(), "cpus": os.cpu_count(),
-              "load_average_before": os.getloadavg()[0]}
+    from spf.snapshot import git_revision
+
+    result = {"spf_revision": git_revision(), "threads": get_num_threads(),
+              "cpus": os.cpu_count(), "load_average_before": os.getloadavg()[0]}
     result.update(engine_benchmark(tiles=tiles))
     if p3m:
         result.update(p3m_benchmark())
