@@ -413,6 +413,9 @@ def neighbour_list(position, radius, box):
 
 # The pair rows of a few particles (individual time steps): a grid per class of search radius.
 LEVEL_RATIO = 2.0  # radii within a factor 2 share a level's grid
+# Relative widening of the row search's cells and grid against rounding (as neighbour_list's):
+# far above a coordinate's rounding (~1e-16 of its size), far below any cell.
+CELL_ROUNDING = 1e-12
 ROW_CELLS_PER_SUPPORT = 2  # cell edge: half the level's largest R (measured: 2.5x fewer ns
 # per pair than 1 where R spreads 4x, the same where it does not)
 
@@ -575,7 +578,7 @@ def row_pairs(position, radius, box, rows, capacity=None):
         origin, extent = np.zeros(3), box.lengths.astype(np.float64)
     else:
         origin = position.min(axis=0)
-        extent = np.maximum(position.max(axis=0) - origin, 1e-12 * max(1.0, r_max))
+        extent = np.maximum(position.max(axis=0) - origin, CELL_ROUNDING * max(1.0, r_max))
     cell_sizes = np.empty((n_levels, 3))
     ncells = np.ones((n_levels, 3), dtype=np.int64)
     for lv in range(n_levels):
@@ -586,7 +589,7 @@ def row_pairs(position, radius, box, rows, capacity=None):
             ncells[lv] = np.maximum(1, np.floor(extent / edge)).astype(np.int64)
         cell_sizes[lv] = extent / ncells[lv]
     if not box.periodic:
-        cell_sizes *= 1.0 + 1e-12  # particles on the upper face belong in the last cell
+        cell_sizes *= 1.0 + CELL_ROUNDING  # particles on the upper face belong in the last cell
     sizes = np.prod(ncells, axis=1)
     cell_bases = np.concatenate(([0], np.cumsum(sizes)[:-1])).astype(np.int64)
     cell_start, order = _level_cell_sort(position, radius, r_min, origin, cell_sizes, ncells,
@@ -594,7 +597,7 @@ def row_pairs(position, radius, box, rows, capacity=None):
     sorted_position = np.ascontiguousarray(position[order].T)  # (3, N): contiguous runs
     sorted_radius = np.ascontiguousarray(radius[order])
     # as neighbour_list: rounding must never move a neighbour out of the visited cells
-    slack = 1e-12 * (float(np.max(np.abs(origin))) + float(np.max(extent)) + r_max)
+    slack = CELL_ROUNDING * (float(np.max(np.abs(origin))) + float(np.max(extent)) + r_max)
     grids = (slack, box.periodic, box.lengths, level_max, origin, cell_sizes, ncells,
              cell_bases, cell_start, order, sorted_position, sorted_radius)
     # (box.lengths: zeros for an open box, no images)
