@@ -4,7 +4,8 @@
 Reading order (issue 15): a headline generated from the claims; the claims tables (the paper's,
 then the verification scenes'), each row linking to its evidence; the evidence, each claim with
 its figure (captioned from the data) and the rows it rests on; the scenes' discussions with
-their checks and, collapsed, their measured-only rows; then, collapsed, the runs and every row.
+their checks and, collapsed, their measured-only rows; then, collapsed, the runs; every row
+once more, one a line, is results.csv beside the report.
 Cells that do not apply are empty, never "nan"; numbers carry the precision their errors justify.
 """
 
@@ -152,7 +153,10 @@ def markdown(model):
         [[s["scene"], s["case"], number(s.get("n_particles")), number(s.get("steps")),
           number(s.get("wall_s"), 3), s.get("revision", s.get("git_revision", "")),
           s.get("code_hash", "")] for s in model["runs"]])), ""]
-    out += [_details(f"Every row ({len(rows)})", _rows_table(rows)), ""]
+    # every row stands once above, in its scene's tables (or the alternative reading's);
+    # listing them all again doubled the report (a tier of 232 runs: 1.3 MB of markdown)
+    out += [f"Every row ({len(rows)}), one a line with its reference: [results.csv]"
+            "(results.csv).", ""]
     return "\n".join(out) + "\n"
 
 
