@@ -21,7 +21,6 @@ import pytest
 
 from comparisons.common.engine_options import HydroOptions, step_options
 from comparisons.common.parameters import problems
-from comparisons.common.peer_rule import peer_bound
 from comparisons.harness.runner import run_scene
 from comparisons.scenes import sedov, sod
 from spf import individual
@@ -474,14 +473,14 @@ def test_sedov_conserves_energy_and_momentum_with_individual_steps():
 def test_sedov_with_individual_steps_agrees_with_the_global_step():
     """The blast's own measures within the scene's stated errors of the global-step run: the
     shock radius within its tolerance of one ambient h, the binned peak density, the shell L1
-    and the energy error within the spread of SWIFT's two schemes (the peer rule's s, measured
-    at 32^3)."""
+    and the energy error within the spread of SWIFT's two schemes (how far two correct schemes
+    differ, measured at 32^3)."""
     (_, global_checks, _), (_, checks, _) = _both("sedov", **SEDOV_16)
     radius = "shock radius r_peak/R"
     assert abs(checks[radius].measured - global_checks[radius].measured) \
         <= global_checks[radius].tolerance
     spread = sedov.peer_blast(32)
-    for row, key in (("binned peak density vs SWIFT at 16", "peak density"),
+    for row, key in (("binned peak density", "peak density"),
                      *((f"L1 {f} in {sedov.SHELL[0]} < r/R < {sedov.SHELL[1]}", f"L1 {f}")
                        for f in sedov.FIELDS)):
         s = abs(spread["sphenix"][key] / spread["minimal"][key] - 1.0)
@@ -497,14 +496,13 @@ SOD_32 = {"resolution": 32, "initial_particles": "peer"}  # the quick case: 9,21
 
 def test_sod_l1_with_individual_steps_agrees_with_the_global_step():
     """Sod's L1 per field with individual steps within the spread of SWIFT's two schemes on
-    the same particles (the peer rule's s, the scene's stated allowance for two correct
-    schemes) of the global-step L1; the shock where the global step puts it, within one h."""
+    the same particles (how far two correct schemes differ) of the global-step L1; the shock where the global step puts it, within one h."""
     (glob, global_checks, _), (indiv, checks, _) = _both("sod", **SOD_32)
     assert indiv.time == glob.time == sod.Params.t_end
-    values, _ = sod.peer_l1(32)
+    values, _, _ = sod.peer_l1(32)
     for field in sod.FIELDS:
         name = f"L1 {field} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
-        _, s = peer_bound(values["minimal"][field], values["sphenix"][field], True)
+        s = abs(values["sphenix"][field] / values["minimal"][field] - 1.0)
         assert checks[name].measured == pytest.approx(global_checks[name].measured, rel=s), field
     shock = checks["shock position"]
     assert abs(shock.measured - global_checks["shock position"].measured) <= shock.tolerance

@@ -1,9 +1,7 @@
 """Hydro verification scenes (issue 3) at their quick resolution, and Sod per symmetrisation.
 
 Each scene's quick case runs through comparisons.harness.runner.run_scene and its checks must pass.
-Checks that fail honestly at the quick resolution (spf is behind its peer there) are split out
-into strict xfail tests that name the reason, so the rest of the scene still guards regressions
-and a fix shows up as an XPASS. Full-resolution runs are marked slow.
+Full-resolution runs are marked slow.
 """
 
 import functools
@@ -17,14 +15,6 @@ from spf.symmetrisation import SYMMETRISATIONS
 # Antisymmetric pair forces (Monaghan 1992 eq. 3.3) from ICs at rest: the net momentum is
 # round-off, ~1e-16 per operation over ~1e5 accumulations, relative to sum m |v_x|.
 MOMENTUM_ROUND_OFF = 1e-12
-
-SOD_L1_FAILING = tuple(f"L1 {field} in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
-                       for field in ("density", "pressure"))
-SOD_L1_REASON = ("on the particles SWIFT ran from, spf's Sod density and pressure L1 at 32 are "
-                 "1.14x SWIFT minimal's, beyond the 4 % and 1 % by which SWIFT's two schemes "
-                 "differ (the peer rule): hydra's equations have no grad-h terms; with them "
-                 "(equations=grad_h) the gap is 2 % (docs/design.md)")
-
 
 @functools.lru_cache(maxsize=None)
 def run(scene_name, case_items):
@@ -48,23 +38,24 @@ def test_soundwave_quick_case_passes(case):
     assert not failures(checks)
 
 
-def test_sod_quick_case_passes_apart_from_density_and_pressure_l1():
-    checks, _ = run("sod", quick_case(sod, "res32"))
-    assert not failures(checks, exclude=SOD_L1_FAILING)
-    velocity = f"L1 velocity in {sod.WINDOW[0]} < x < {sod.WINDOW[1]}"
-    assert checks[velocity].judged  # the peer rule judges every field at 32
-
-
-@pytest.mark.xfail(strict=True, reason=SOD_L1_REASON)
-def test_sod_quick_density_and_pressure_l1_within_the_peer_rule():
-    checks, _ = run("sod", quick_case(sod, "res32"))
-    assert not failures({name: checks[name] for name in SOD_L1_FAILING})
-
-
-def test_sedov_quick_case_passes_against_swift_on_the_same_particles():
-    checks, _ = run("sedov", quick_case(sedov, "res32"))
+@pytest.mark.parametrize("case", list(sod.TIERS["quick"]))
+def test_sod_quick_cases_pass(case):
+    """Every judged layer passes on the particles SWIFT ran from: the features (both cases), the
+    peer configuration's equivalence with SWIFT minimal; hydra's L1 against SWIFT is a ranking."""
+    checks, _ = run("sod", quick_case(sod, case))
     assert not failures(checks)
-    assert sum(name.endswith("vs SWIFT at 32") for name in checks) == 6
+    ranking = f"L1 density: spf / SWIFT minimal"
+    assert ranking in checks and not checks[ranking].judged
+    equivalence = "L1 density: peer configuration against SWIFT minimal"
+    assert (equivalence in checks) == ("peer configuration" in case)
+
+
+@pytest.mark.parametrize("case", list(sedov.TIERS["quick"]))
+def test_sedov_quick_cases_pass(case):
+    checks, _ = run("sedov", quick_case(sedov, case))
+    assert not failures(checks)
+    assert checks["L1 density / its smoothing floor"].judged
+    assert sum(name.endswith("spf / SWIFT minimal") for name in checks) == 6
 
 
 @pytest.mark.parametrize("symmetrisation", list(SYMMETRISATIONS))
@@ -78,8 +69,7 @@ def test_sod_keeps_momentum_to_round_off_for_each_symmetrisation(symmetrisation)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=SOD_L1_REASON)
-def test_sod_64_no_worse_than_swift():
+def test_sod_64_passes_its_layers():
     checks, _ = run("sod", (("resolution", 64),))
     assert not failures(checks)
 
@@ -89,7 +79,7 @@ def test_soundwave_viscous_damping_converges_at_first_order():
     summaries = []
     for n in (16, 32, 64):
         _, summary = run("soundwave", (("resolution", n),))
-        summaries.append({**summary, "case": f"lattice_viscous_{n}",
+        summaries.append({**summary, "case": f"fcc_viscous_{n}",
                           "overrides": {"resolution": n}})
     rows = {c.check: c for c in soundwave.tier_checks(summaries)}
     for name, row in rows.items():

@@ -12,13 +12,14 @@ from dataclasses import dataclass, field
 
 from .formatting import anchor, number, value_with_error
 
-PAPER, VERIFICATION = "paper", "verification"
+PAPER, VERIFICATION, CONTROL = "paper", "verification", "control"
 VERDICTS = ("PASS", "FAIL", "INFO", "NOT RUN")
 
 
 @dataclass
 class Claim:
-    section: str  # PAPER (Tittley et al. 2001) or VERIFICATION (analytic solutions, peers)
+    section: str  # PAPER (Tittley et al. 2001), VERIFICATION (analytic solutions, peers) or
+    # CONTROL (a negative control: a configuration known to be wrong, which must FAIL)
     title: str  # what is claimed, e.g. "eq. 4: R_eff/h_ij = 2.4 M^-1/2"
     reference: str  # the paper's or the reference's value, with its citation
     measured: str  # spf's value with its error

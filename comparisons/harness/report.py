@@ -17,14 +17,16 @@ import os
 from pathlib import Path
 
 from . import cross_code
-from .claims import PAPER, VERIFICATION
+from .claims import CONTROL, PAPER, VERIFICATION
 from .formatting import anchor, cell, number, table, value_with_error
 
 ALTERNATIVE_PREFIX = "alternative reading"
 EMBED_WIDTH, EMBED_QUALITY = 900, 75  # px and JPEG quality of figures embedded in report.html
 SECTION_TITLES = {PAPER: "Tittley, Pearce & Couchman 2001: what the paper claims and what spf "
                          "measures",
-                  VERIFICATION: "Verification scenes: analytic solutions, REBOUND and a peer code"}
+                  VERIFICATION: "Verification scenes: analytic solutions, REBOUND and a peer code",
+                  CONTROL: "Negative controls: configurations known to be wrong, which the judge "
+                           "must FAIL (not counted against the engine)"}
 
 
 def status(row):
@@ -33,7 +35,10 @@ def status(row):
     return "PASS" if row["passed"] is True else "FAIL"
 
 
-def _verdict_text(verdict):
+def _verdict_text(verdict, control=False):
+    if control:  # a control must fail: its FAIL is the expected outcome, a PASS the alarm
+        return {"FAIL": "FAIL (as it must)", "PASS": "**PASS: the judge misses a known "
+                "fault**"}.get(verdict, verdict)
     return f"**{verdict}**" if verdict == "FAIL" else verdict
 
 
@@ -41,7 +46,8 @@ HEADLINE_FAILURES_NAMED = 3  # more failing claims than this are named in the ta
 
 
 def headline(claims, judged_rows):
-    """One generated paragraph: how many claims of each section hold, which do not."""
+    """One generated paragraph: how many claims of each section hold, which do not; the checks
+    counted by role (physics, preconditions, spf's scheme) and the negative controls apart."""
     sentences = []
     for section, noun in ((PAPER, "of the paper's claims"), (VERIFICATION, "verification claims")):
         group = [c for c in claims if c.section == section and c.verdict in ("PASS", "FAIL")]
@@ -55,8 +61,21 @@ def headline(claims, judged_rows):
         elif failed:
             text += f" ({len(failed)} do not: marked FAIL in the table below)"
         sentences.append(text)
-    n_pass = sum(r["passed"] is True for r in judged_rows)
-    sentences.append(f"{n_pass} of {len(judged_rows)} checks pass")
+    controls = [c for c in claims if c.section == CONTROL and c.verdict in ("PASS", "FAIL")]
+    if controls:
+        wrong = [c.title for c in controls if c.verdict == "PASS"]
+        text = (f"{len(controls) - len(wrong)} of {len(controls)} negative controls fail, as "
+                "they must")
+        if wrong:
+            text += " (PASSED, so the judge misses their fault: " + "; ".join(wrong) + ")"
+        sentences.append(text)
+    parts = []
+    for role, noun in (("physics", "physics checks"), ("precondition", "preconditions"),
+                       ("scheme", "checks of spf's own scheme")):
+        group = [r for r in judged_rows if r.get("role", "physics") == role]
+        if group:
+            parts.append(f"{sum(r['passed'] is True for r in group)} of {len(group)} {noun}")
+    sentences.append(", ".join(parts) + " pass" if parts else "no checks")
     return "; ".join(sentences) + "."
 
 
@@ -93,14 +112,15 @@ def markdown(model):
     out = [f"# spf verification report ({model['tier']} tier)", "",
            headline(claims, judged), ""]
     out += [f"- {line}" for line in model["provenance"]] + [""]
-    for section in (PAPER, VERIFICATION):
+    for section in (PAPER, VERIFICATION, CONTROL):
         group = [c for c in claims if c.section == section]
         if not group:
             continue
         out += [f"## {SECTION_TITLES[section]}", "",
                 table(["claim", "paper or reference" if section == PAPER else "reference",
                        "spf", "verdict", "evidence"],
-                      [[c.title, c.reference, c.measured, _verdict_text(c.verdict),
+                      [[c.title, c.reference, c.measured,
+                        _verdict_text(c.verdict, section == CONTROL),
                         f"[evidence](#{c.anchor})"] for c in group]), ""]
     section = cross_code.markdown(model.get("cross_code", []))  # harness/cross_code.py
     if section:

@@ -253,6 +253,16 @@ def code_label(code):
     return f"{code['name']} {code['version']}".strip()
 
 
+def another_code(check):
+    """A row as it applies to another code: a property of spf's own scheme (role "scheme",
+    e.g. round-off momentum under one global step, which individual time steps do not keep) is
+    kept for the record but not judged; "spf / X" in a name becomes "scored / X"."""
+    if check.role == "scheme":
+        check = checks_module.unjudged(check, "a property of spf's own scheme, not a verdict "
+                                              "on another code")
+    return dataclasses.replace(check, check=check.check.replace("spf / ", "scored / "))
+
+
 def score_snapshots(scene_name, paths, *, resolution=None, time=None, code=None,
                     code_version=None, units=None, initial=None, overrides=None):
     """(scene, p, result, checks, summary) of another code's snapshots; InputError (exit 2) for
@@ -292,7 +302,7 @@ def score_snapshots(scene_name, paths, *, resolution=None, time=None, code=None,
                       else final.code["version"], "source": "the command line"}
     result = scored_result(scene, p, final, start if scene.NAME in NEEDS_INITIAL else None)
     case = code_label(final.code)
-    checks = [dataclasses.replace(c, case=case) for c in scene.metrics(result, p)]
+    checks = [another_code(dataclasses.replace(c, case=case)) for c in scene.metrics(result, p)]
     notes = final.notes + (start.notes if start is not None else [])
     notes += [f"{s.label} (t = {s.time:.6g}) not used" for s in ignored]
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],

@@ -33,7 +33,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..common.checks import from_row, unjudged
+from dataclasses import replace
+
+from ..common.checks import ROLES, from_row, unjudged
 from ..common.jsonio import dumps, plain, write_atomic
 from . import cross_code, report
 from .claims import default_claims
@@ -43,8 +45,8 @@ from .runner import params_dict, resolve_params
 
 # kind: upper_bound | absolute | relative | lower_bound | info (comparisons.common.checks);
 # passed is empty for info rows, which are measured values, not verdicts.
-RESULT_COLUMNS = ["scene", "case", "check", "kind", "measured", "expected", "tolerance", "units",
-                  "passed", "reference"]
+RESULT_COLUMNS = ["scene", "case", "check", "kind", "role", "measured", "expected", "tolerance",
+                  "units", "passed", "reference"]
 TIERS = ("quick", "full", "stress", "ablation")
 EXECUTORS = ("local", "dask")
 # Exit statuses of a verify (the CLI returns them).
@@ -293,7 +295,8 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
     model = judge(tier, planned, scenes, out, time.perf_counter() - start)
     write(model, out)
     judged = [r for r in model["rows"] if r["kind"] != "info"]
-    passed = sum(r["passed"] is True for r in judged)
+    engine_rows = [r for r in judged if r.get("role", "physics") != "control"]
+    passed = sum(r["passed"] is True for r in engine_rows)
     missing = [c for c in planned if c.summary is None]
     if not judged:
         message = (f"verify ran no checks: the tier {tier!r} has no cases for "
@@ -303,11 +306,74 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                    "verify ran no checks: its cases measured values only (info rows), none "
                    "is judged alone")
         return Outcome(NO_CHECKS, out, 0, 0, message, model["runs"])
-    ok = passed == len(judged) and not missing
-    message = (f"{passed} of {len(judged)} checks passed"
+    tally = counts(model["rows"])
+    ok = verdict_holds(model["rows"]) and not missing
+    message = (f"{passed} of {len(engine_rows)} checks passed"
+               + (f"; {tally['controls']['failed']} of {tally['controls']['cases']} negative "
+                  "controls failed, as they must" if tally["controls"]["cases"] else "")
+               + (f"; negative controls that PASSED (a judge that cannot see their fault): "
+                  + ", ".join(tally["controls"]["passed_wrongly"])
+                  if tally["controls"]["passed_wrongly"] else "")
                + (f"; {len(missing)} cases not run" if missing else ""))
-    return Outcome(ALL_PASSED if ok else SOME_FAILED, out, len(judged), passed, message,
+    return Outcome(ALL_PASSED if ok else SOME_FAILED, out, len(engine_rows), passed, message,
                    model["runs"])
+
+
+def negative_control(scene, overrides):
+    """Why a run is a negative control (a configuration known to be wrong, which the judge must
+    FAIL), from the scene's ``negative_control(p)`` hook on its resolved parameters; "" if not."""
+    if not hasattr(scene, "negative_control"):
+        return ""
+    try:
+        p = resolve_params(scene, overrides or {})
+    except (TypeError, ValueError):
+        return ""
+    return scene.negative_control(p) or ""
+
+
+def control_claims(scene, summaries, rows):
+    """One CONTROL claim per negative-control case: its judged rows, which must FAIL."""
+    from .claims import CONTROL, from_rows
+
+    out = []
+    for s in summaries:
+        judged = [r for r in rows if r["case"] == s["case"] and r["kind"] != "info"]
+        failing = [r for r in judged if r["passed"] is not True]
+        out.append(from_rows(
+            CONTROL, f"{scene.NAME} / {s['case']}: a known-bad configuration", judged,
+            scene.NAME, reference=s["control"],
+            measured=("fails " + ", ".join(f"{r['check']} ({r['measured']:.3g})"
+                                           for r in failing[:3])) if failing
+            else "every check passes"))
+    return out
+
+
+def counts(rows):
+    """{role: {"checks": judged rows, "passed": ...}} and the negative controls: {"cases":
+    control cases, "failed": those with a FAILing judged row (as they must)}."""
+    judged = [r for r in rows if r["kind"] != "info"]
+    out = {role: {"checks": sum(r.get("role", "physics") == role for r in judged),
+                  "passed": sum(r.get("role", "physics") == role and r["passed"] is True
+                                for r in judged)}
+           for role in ROLES if role != "control"}
+    controls = {}
+    for r in judged:
+        if r.get("role") == "control":
+            key = (r["scene"], r["case"])
+            controls[key] = controls.get(key, False) or r["passed"] is not True
+    out["controls"] = {"cases": len(controls), "failed": sum(controls.values()),
+                       "passed_wrongly": sorted(f"{scene} / {case}" for (scene, case), failed
+                                                in controls.items() if not failed)}
+    return out
+
+
+def verdict_holds(rows):
+    """True when every judged row that is evidence about the engine passed and every negative
+    control failed (a control that passes is a judge that cannot see the fault)."""
+    tally = counts(rows)
+    engine = all(r["passed"] is True for r in rows
+                 if r["kind"] != "info" and r.get("role", "physics") != "control")
+    return engine and not tally["controls"]["passed_wrongly"]
 
 
 def judge(tier, planned, scenes, out, wall):
@@ -325,6 +391,12 @@ def judge(tier, planned, scenes, out, wall):
                 checks = [unjudged(c, "one realisation of several, judged in the tier checks")
                           for c in checks]
                 summary["judged"] = False
+            control = negative_control(scene, case.overrides)
+            if control:
+                # a configuration known to be wrong: its rows must FAIL (a control), and never
+                # count against the engine
+                checks = [replace(c, role="control") for c in checks]
+                summary["control"] = control
             summary["checks"] = [c.row() for c in checks]
             summary["out_dir"] = report.relative_link(case.run_dir, out)
             summary["overrides"] = case.overrides
@@ -352,9 +424,13 @@ def judge(tier, planned, scenes, out, wall):
                         f"[{s['case']}]({s['out_dir']}/{s['figure']})" for s in figures) + ".")
             # a case judged only across its sweep (summary "judged": False) is evidence for the
             # sweep's tier rows, not a claim of its own
-            judged_runs = [s for s in summaries if s.get("judged", True)]
-            made = (scene.claims(judged_runs, scene_rows) if hasattr(scene, "claims")
-                    else default_claims(scene, scene_rows))
+            judged_runs = [s for s in summaries if s.get("judged", True)
+                           and not s.get("control")]
+            engine_rows = [r for r in scene_rows if r.get("role") != "control"]
+            made = (scene.claims(judged_runs, engine_rows) if hasattr(scene, "claims")
+                    else default_claims(scene, engine_rows))
+            made += control_claims(scene, [s for s in summaries if s.get("control")],
+                                   scene_rows)
             for claim in made:  # a figure the tier did not draw is not shown
                 if claim.figure and not (out / claim.figure).exists():
                     claim.figure, claim.caption = None, ""
@@ -448,9 +524,11 @@ def write(model, out):
     """results.csv, summary.json, report.md and report.html into ``out``."""
     write_atomic(out / "results.csv", results_csv(model["rows"]))
     judged = [r for r in model["rows"] if r["kind"] != "info"]
+    engine_rows = [r for r in judged if r.get("role", "physics") != "control"]
     write_atomic(out / "summary.json", dumps(
         {"tier": model["tier"], "provenance": model["provenance"],
-         "checks": len(judged), "passed": sum(r["passed"] is True for r in judged),
+         "checks": len(engine_rows), "passed": sum(r["passed"] is True for r in engine_rows),
+         "counts": counts(model["rows"]),
          "headline": report.headline(model["claims"], judged),
          "claims": [{"section": c.section, "scene": c.scene, "title": c.title,
                      "reference": c.reference, "measured": c.measured, "verdict": c.verdict}

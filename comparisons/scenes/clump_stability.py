@@ -1,8 +1,13 @@
-"""Scene ``clump_stability``: the relaxed cold clump left alone in isolation (issue 4).
+"""Scene ``clump_stability``: the relaxed cold clump left alone in isolation.
 
 The relaxed clump of ``clump_relax`` (cached) evolves adiabatically under its own gravity and
 pressure with no damping. It must stay bound (total softened energy < 0) and keep its half-mass
 radius within 10 % over 1 Gyr, or it is not a fit initial condition for the drag suite.
+
+The plain M4 kernel (``kernel=cubic_spline``) is a negative control: its gradient vanishes as
+q -> 0, so close pairs of a cold, self-gravitating clump stop repelling and pair up (Thomas &
+Couchman 1992, MNRAS 257, 11), which is why the drag suite uses their held gradient
+(cubic_spline_tc92). The judge must fail it.
 """
 
 from dataclasses import dataclass, fields
@@ -19,7 +24,9 @@ from . import clump_relax as relax
 NAME = "clump_stability"
 DESCRIPTION = "the relaxed 100-particle cold clump left alone for 1 Gyr: bound, radius steady"
 
-RADIUS_CHANGE_TOLERANCE = 0.10  # issue 4: the radius stays within 10 % over 1 Gyr
+# A drag-suite clump must keep its size: its drag goes as R^2 (paper eq. 1), so a radius steady
+# to 10 % keeps the drag steady to ~20 % over the 1 Gyr runs.
+RADIUS_CHANGE_TOLERANCE = 0.10
 
 
 @dataclass(frozen=True)
@@ -78,12 +85,20 @@ def metrics(result, p):
     kinetic, thermal, potential = relax.energies(result.particles, p)
     return [
         checks.upper_bound("total energy at end (bound if < 0)", kinetic + thermal + potential,
-                           0.0, "1e10 Msun (km/s)^2", "issue 4: the clump stays bound"),
+                           0.0, "1e10 Msun (km/s)^2", "a clump for the drag suite stays bound"),
         checks.upper_bound("max |r_half(t)/r_half(0) - 1|", change, RADIUS_CHANGE_TOLERANCE,
-                           "fraction", "issue 4: radius within 10 % over 1 Gyr"),
-        checks.lower_bound("half-mass radius at start", radius[0] / relax.KPC, 0.0, "kpc",
-                           "recorded (paper sec. 4: clumps R ~ 70 kpc incl. smoothing)"),
+                           "fraction", "radius within 10 % over 1 Gyr (the drag goes as R^2)"),
+        checks.info("half-mass radius at start", radius[0] / relax.KPC, "kpc",
+                    "recorded (paper sec. 4: clumps R ~ 70 kpc incl. smoothing)"),
     ]
+
+
+def negative_control(p):
+    """The plain M4 kernel: a negative control (see the module docstring)."""
+    if p.kernel == "cubic_spline":
+        return ("the plain M4 kernel's gradient vanishes as q -> 0: close pairs of a cold "
+                "clump stop repelling and pair up (Thomas & Couchman 1992)")
+    return ""
 
 
 def figure(result, p, out_dir):

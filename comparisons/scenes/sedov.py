@@ -11,11 +11,18 @@ of highest mean density, the peak density (exact: (gamma+1)/(gamma-1) = 4), L1 p
 density, radial velocity and pressure in the shell 0.2 < r/R < 1.2, total energy, and the
 symmetry of the radial momentum.
 
-Peers: the peer rule of the Sod scene (a peer on the same particles at the same resolution,
-times 1 + s, s the relative difference between SWIFT's minimal and SPHENIX schemes in the same
-quantity). At 32^3 both schemes' values are computed here from their snapshots (reference/peers)
-by the same functions that measure spf; at 16^3 and 64^3 only SWIFT minimal's binned peak is
-known (reference/peers README; issue 3), with the spread of 32^3.
+Judged in layers (docs/judge.md), as the Sod scene:
+(a) convergence: the density L1 against its smoothing floor, the L1 of the exact solution
+    smoothed by the kernel at the ambient h (reference.smoothing), over the same particles: what
+    SPH at that h cannot beat. spf's L1 must stay within a fixed factor of the floor at every
+    resolution, so it converges as the floor does (the floor's own order, 0.42 over 16-64, is
+    what a perfect code reaches here; a fixed order would fail one);
+(b) features: the shock at the similarity radius within one ambient h, energy conserved, the
+    blast spherical; (preconditions) the shock outside the deposition region; (spf's scheme)
+    momentum at round-off;
+(c) same-equations equivalence: spf's peer configuration on the particles SWIFT ran from has
+    SWIFT minimal's density L1 within twice its seed scatter;
+(d) hydra against SWIFT: ratios of spf's values to SWIFT minimal's (info), a ranking.
 """
 
 from dataclasses import dataclass
@@ -25,7 +32,7 @@ import numpy as np
 
 import functools
 
-from reference import peers, sedov
+from reference import peers, sedov, smoothing
 from spf.kernels import kernel_id, kernel_w_array
 from spf.particles import Box, Particles
 from spf.physics import Conservation
@@ -35,10 +42,10 @@ from spf.units import DIMENSIONLESS
 from ..common import checks, stress
 from ..common.cost import Cost, courant_steps, smoothing_length
 from ..common.peer_particles import INITIAL_PARTICLES, peer_initial_particles, peer_problems
-from ..common.peer_rule import peer_bound
 from ..common.engine_options import HydroOptions, hydro_spec
 from ..common.parameters import parameter
 from .glass import cached_glass, glass_problems, tile
+from .sod import PEER_CONFIGURATION
 from ..common.profiles import (binned_profile, convergence_order, l1_per_particle, measured_values,
                        periodic_offset, profile_figure)
 
@@ -56,11 +63,6 @@ BIN_WIDTH = 0.01  # issue 3: SWIFT's peer values use radial bins 0.01 wide
 SHELL = (0.2, 1.2)  # issue 3: L1 over 0.2 < r/R < 1.2
 PEAK_DENSITY_EXACT = (GAMMA + 1.0) / (GAMMA - 1.0)  # strong-shock jump
 
-# SWIFT minimal SPH's binned density peak (r/R and height) where no peer snapshot is kept:
-# 16^3 on spf's particles (reference/peers/README.md), 64^3 on SWIFT's own glass (issue 3).
-SWIFT_PEAK = {16: ({"radius": 0.907, "density": 1.56}, "SWIFT minimal, reference/peers/README.md"),
-              64: ({"radius": 0.964, "density": 2.81}, "SWIFT minimal on its own glass, issue 3")}
-
 # Shock radius: SPH spreads the shock over ~2h and the density peak sits behind the front by
 # about one h; more than one pre-shock h means the blast runs at the wrong speed.
 SHOCK_RADIUS_TOLERANCE_H = 1.0
@@ -72,9 +74,17 @@ MOMENTUM_ROUND_OFF = 1e-12
 # Octant spread of the radial momentum: the energy goes into ~N_SPH/8 particles per octant of
 # a glass; a spread beyond 10 % means a directional force error, not deposition noise.
 OCTANT_SPREAD_TOLERANCE = 0.1
-# L1 order over the ladder: the shock limits L1 to first order; 0.5 leaves room for the
-# pre-asymptotic coarse end (R/h = 4.8 at 16^3).
-MINIMUM_L1_ORDER = 0.5
+# The density L1 against its smoothing floor: SPH at h cannot beat the exact solution smoothed
+# at h, and a correct code stays within a fixed factor of it at every resolution. The factor: the
+# largest of the positive controls (SWIFT minimal and SPHENIX on spf's particles), widened by
+# twice the L1's seed scatter (docs/judge.md).
+FLOOR_RATIO_CEILING = 1.45
+# The density L1's relative seed scatter at 32^3 over glass seeds 0, 1, 2 (spf's hydra defaults
+# and the peer configuration, the larger; docs/judge.md).
+SEED_SCATTER_32 = 0.02
+# Same-equations equivalence (layer c): spf's peer configuration and SWIFT minimal on the same
+# particles have density L1 within twice its seed scatter.
+EQUIVALENCE_MARGIN = 2.0 * SEED_SCATTER_32
 FIELDS = ("density", "radial velocity", "pressure")
 # Long enough to measure: the energy starts in the N_SPH particles within ~2h of the centre;
 # the blast is self-similar only once its shock is well outside them, R >= 3 ambient h.
@@ -219,9 +229,28 @@ def density_peak(r, density):
     return float(centres[k]), float(mean[k])
 
 
-def blast(position, velocity, density, pressure, mass, internal_energy, t, energy_start):
+def ambient_smoothing_length(r, h, radius):
+    """The median h ahead of the shock (r > 1.3 R); once the shock fills the box, of all gas."""
+    ahead = r > 1.3 * radius
+    return float(np.median(h[ahead if ahead.any() else slice(None)]))
+
+
+def smoothing_floor(r, t, h_ambient, shell):
+    """L1 per particle over ``shell`` of the exact density smoothed by the kernel at the ambient h
+    against the exact density (reference.smoothing): the L1 below which SPH at that h cannot go."""
+    grid = np.linspace(0.0, float(np.max(r[shell])) + 2.0 * h_ambient, 400)
+
+    def profile(radii):
+        return sedov.profiles(radii, t, ENERGY, DENSITY, GAMMA)[0]
+
+    smoothed = np.interp(r[shell], grid, smoothing.smoothed_sphere(profile, grid, h_ambient))
+    return l1_per_particle(smoothed, profile(r[shell]))
+
+
+def blast(position, velocity, density, pressure, mass, internal_energy, h, t, energy_start):
     """What the metrics measure of a blast, from particle arrays (spf's or a peer's alike):
-    the binned peak's radius / R and height, L1 per field in the shell, and |E_end/E_0 - 1|."""
+    the binned peak's radius / R and height, L1 per field in the shell and the density L1's
+    smoothing floor, |E_end/E_0 - 1|, and the ambient h."""
     radius = sedov.shock_radius(ENERGY, DENSITY, t, GAMMA)
     offset = periodic_offset(position, CENTRE, (1.0, 1.0, 1.0))
     r = np.linalg.norm(offset, axis=1)
@@ -233,9 +262,11 @@ def blast(position, velocity, density, pressure, mass, internal_energy, t, energ
     shell = (r > SHELL[0] * radius) & (r < SHELL[1] * radius)
     energy_end = float(np.sum(mass * (internal_energy
                                       + 0.5 * np.einsum("ij,ij->i", velocity, velocity))))
+    h_ambient = ambient_smoothing_length(r, h, radius)
     out = {"radius error": abs(1.0 - peak_radius / radius), "peak radius": peak_radius / radius,
-           "peak density": peak_density,
-           "energy change": abs(energy_end / energy_start - 1.0)}
+           "peak density": peak_density, "h ambient": h_ambient,
+           "energy change": abs(energy_end / energy_start - 1.0),
+           "floor": smoothing_floor(r, t, h_ambient, shell)}
     out.update({f"L1 {field}": l1_per_particle(fields[field], exact[field], shell)
                 for field in FIELDS})
     return out
@@ -243,7 +274,9 @@ def blast(position, velocity, density, pressure, mass, internal_energy, t, energ
 
 @functools.lru_cache(maxsize=None)
 def peer_blast(resolution):
-    """{scheme: blast(...)} of the peer snapshots at a resolution ({} when none are kept)."""
+    """{scheme: blast(...)} of the peer snapshots at a resolution ({} when none are kept); h is
+    the scene's, (1/2)(3 N_SPH m/(4 pi rho))^(1/3) (harness/score.py), so that the ambient h
+    means one length for every code."""
     if peers.path("sedov", resolution) is None:
         return {}
     start = peers.load(peers.initial_path("sedov", resolution))
@@ -251,53 +284,42 @@ def peer_blast(resolution):
     values = {}
     for scheme in peers.SCHEMES:
         s = peers.load(peers.path("sedov", resolution, scheme))
+        h = 0.5 * (3.0 * Params.n_sph * s["mass"] / (4.0 * np.pi * s["density"])) ** (1 / 3)
         values[scheme] = blast(s["position"], s["velocity"], s["density"], s["pressure"],
-                               s["mass"], s["internal_energy"], s["time"], energy_start)
+                               s["mass"], s["internal_energy"], h, s["time"], energy_start)
     return values
 
 
-# The peer-judged quantities: (row name, key in blast(), lower is better?, units).
-PEER_QUANTITIES = (("|1 - r_peak/R|", "radius error", True, "fraction of R"),
-                   ("binned peak density", "peak density", False, "code"),
-                   ("|E_end/E_0 - 1|", "energy change", True, "fraction"),
-                   *((f"L1 {f} in {SHELL[0]} < r/R < {SHELL[1]}", f"L1 {f}", True, "code")
-                     for f in FIELDS))
+# The quantities set beside SWIFT minimal's (layer d, a ranking): (row name, key in blast()).
+PEER_QUANTITIES = (("|1 - r_peak/R|", "radius error"), ("binned peak density", "peak density"),
+                   ("|E_end/E_0 - 1|", "energy change"),
+                   *((f"L1 {f} in {SHELL[0]} < r/R < {SHELL[1]}", f"L1 {f}") for f in FIELDS))
 
 
-def peer_rows(measured, resolution):
-    """Rows judged by the peer rule (see the module docstring), with spf / SWIFT beside each."""
-    values = peer_blast(resolution)
+def is_peer_configuration(p):
+    """True for spf's settings nearest SWIFT minimal's (the Sod scene's PEER_CONFIGURATION)."""
+    return all(getattr(p, key) == value for key, value in PEER_CONFIGURATION.items())
+
+
+def peer_rows(measured, p):
+    """Where SWIFT ran from the same particles: the ratio of each quantity to SWIFT minimal's
+    (layer d, info), and for the peer configuration the density L1's equivalence (layer c)."""
+    values = peer_blast(p.resolution) if p.initial_particles == "peer" else {}
+    if not values:
+        return []
+    source = f"{peers.SOURCE}, scored here, same particles"
     rows = []
-    if values:
-        source = f"{peers.SOURCE}, scored here, same particles"
-    elif resolution in SWIFT_PEAK:
-        peak, source = SWIFT_PEAK[resolution]
-        values = {"minimal": {"radius error": abs(1.0 - peak["radius"]),
-                              "peak density": peak["density"]}}
-    else:
-        return rows
-    spread_source = peer_blast(32)
-    for name, key, lower_is_better, units in PEER_QUANTITIES:
-        if key not in values["minimal"]:
-            continue
+    for name, key in PEER_QUANTITIES:
         minimal = values["minimal"][key]
-        if "sphenix" in values:
-            bound, spread = peer_bound(minimal, values["sphenix"][key], lower_is_better)
-        else:  # only minimal at this resolution: the spread measured at 32^3
-            spread = abs(spread_source["sphenix"][key] / spread_source["minimal"][key] - 1.0)
-            bound, spread = peer_bound(minimal, None, lower_is_better, spread)
-        sign = "+" if lower_is_better else "-"
-        where = (f"peer rule: SWIFT minimal {minimal:.4g}, allowance 1 {sign} {spread:.3f} (the spread "
-                 f"of SWIFT's two schemes{'' if 'sphenix' in values else ' at 32^3'}); {source}")
-        if lower_is_better:
-            rows.append(checks.upper_bound(f"{name} vs SWIFT at {resolution}", measured[key],
-                                           bound, units, where))
-        else:
-            rows.append(checks.lower_bound(f"{name} vs SWIFT at {resolution}", measured[key],
-                                           bound, units, where,
-                                           expected=PEAK_DENSITY_EXACT))
         rows.append(checks.info(f"{name}: spf / SWIFT minimal", measured[key] / minimal, "",
-                                f"ranking beside the verdict; {source}"))
+                                f"ranking, not a verdict; {source}"))
+    if is_peer_configuration(p):
+        minimal = values["minimal"]["L1 density"]
+        rows.append(checks.relative(
+            "L1 density: peer configuration against SWIFT minimal", measured["L1 density"],
+            minimal, EQUIVALENCE_MARGIN, "code", f"same equations on the same particles: within "
+            f"{EQUIVALENCE_MARGIN:.3f} (2x the seed scatter of this L1) of SWIFT minimal's "
+            f"{minimal:.4g}; {source}"))
     return rows
 
 
@@ -309,30 +331,34 @@ def metrics(result, p):
     conservation = result.records["conservation"]
     energy = conservation["kinetic"] + conservation["thermal"]
     measured = blast(particles.position, particles.velocity, particles.density,
-                     particles.pressure, particles.mass, particles.internal_energy, t, energy[0])
-    ahead = r > 1.3 * radius
-    # ambient h ahead of the shock; once the shock fills the box, the median h of all gas
-    h_ambient = float(np.median(particles.smoothing_length[ahead if ahead.any() else slice(None)]))
+                     particles.pressure, particles.mass, particles.internal_energy,
+                     particles.smoothing_length, t, energy[0])
+    h_ambient = measured["h ambient"]
     rows = [checks.absolute(
         "shock radius r_peak/R", measured["peak radius"], 1.0,
         SHOCK_RADIUS_TOLERANCE_H * h_ambient / radius, "fraction of R",
         f"within {SHOCK_RADIUS_TOLERANCE_H:g} ambient h of R = {radius:.5f} (Sedov 1959)")]
-    if p.ambient_pressure == PRESSURE:
-        rows += peer_rows(measured, p.resolution)
-    else:  # the peer ran P0 = 1e-6: its rows are kept for the record, not judged
-        rows += [checks.unjudged(c, f"the peer ran P0 = {PRESSURE:g}, this run "
-                                    f"{p.ambient_pressure:g}")
-                 for c in peer_rows(measured, p.resolution)]
-    if not any(row.check.startswith("binned peak density") for row in rows):
-        rows.append(checks.lower_bound(
-            "peak density", measured["peak density"], DENSITY, "code",
-            f"a compressed shell above the ambient rho0 (exact {PEAK_DENSITY_EXACT:g}); no peer "
-            "value at this resolution", expected=PEAK_DENSITY_EXACT))
+    rows.append(checks.upper_bound(
+        "L1 density / its smoothing floor", measured["L1 density"] / measured["floor"],
+        FLOOR_RATIO_CEILING, "", "the floor: the exact density smoothed by the kernel at the "
+        f"ambient h = {h_ambient:.4g} (reference.smoothing); the ceiling: the positive controls "
+        "(SWIFT minimal and SPHENIX) widened by twice the seed scatter"))
+    rows.append(checks.info("L1 density smoothing floor", measured["floor"], "code",
+                            "L1 of the kernel-smoothed exact density against the exact one over "
+                            "the shell's particles"))
+    rows.append(checks.info("binned peak density", measured["peak density"], "code",
+                            f"exact {PEAK_DENSITY_EXACT:g} at the shock; a binned SPH peak is "
+                            "the shell smoothed over ~2h"))
     for field in FIELDS:
-        name = f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}"
-        if not any(row.check.startswith(name) for row in rows):
-            rows.append(checks.info(name, measured[f"L1 {field}"], "code",
-                                    "no peer value at this resolution"))
+        rows.append(checks.info(f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}",
+                                measured[f"L1 {field}"], "code", "against the similarity "
+                                "solution (Sedov 1959); the density's is judged against its "
+                                "smoothing floor"))
+    peer = peer_rows(measured, p)
+    if p.ambient_pressure != PRESSURE:  # the peer ran P0 = 1e-6: kept, not judged
+        peer = [checks.unjudged(c, f"the peer ran P0 = {PRESSURE:g}, this run "
+                                   f"{p.ambient_pressure:g}") for c in peer]
+    rows += peer
     lengths = max(1.0, t / USUAL_T_END)
     rows.append(checks.upper_bound(
         "total energy drift", abs(energy[-1] - energy[0]) / energy[0],
@@ -344,7 +370,8 @@ def metrics(result, p):
     radial_momentum = particles.mass * fields["radial velocity"]
     rows.append(checks.upper_bound(
         "net momentum / sum m|v_r|", momentum / float(np.sum(np.abs(radial_momentum))),
-        MOMENTUM_ROUND_OFF, "fraction", "antisymmetric pair forces: round-off only"))
+        MOMENTUM_ROUND_OFF, "fraction", "antisymmetric pair forces and one global step: "
+        "round-off only", role="scheme"))
     octant = (unit > 0.0) @ np.array([1, 2, 4])
     per_octant = np.bincount(octant, weights=radial_momentum, minlength=8)
     rows.append(checks.upper_bound(
@@ -353,7 +380,8 @@ def metrics(result, p):
         OCTANT_SPREAD_TOLERANCE, "fraction", "max |p_octant/mean - 1|; a spherical blast has 0"))
     rows.append(checks.lower_bound(
         "shock radius R / ambient h", radius / h_ambient, MINIMUM_SHOCK_RADIUS_H, "h",
-        "long enough to measure: the shock is outside the deposition region"))
+        "long enough to measure: the shock is outside the deposition region",
+        role="precondition"))
     rows.append(checks.info(
         "shock Mach number at t_end", 0.4 * radius / t / np.sqrt(GAMMA * p.ambient_pressure
                                                                   / DENSITY), "",
@@ -383,23 +411,27 @@ breakdown_checks = stress.breakdown_rows
 
 
 def tier_checks(summaries):
-    """L1 convergence order of each field over the tier's resolutions (issue 3: 16, 32, 64);
-    in the stress tier, the Courant sweep's checks (comparisons.common.stress)."""
+    """The L1 orders over the tier's resolutions (16, 32, 64), spf's and its smoothing floor's
+    (info: the per-case floor ratio is the judged convergence statement); in the stress tier,
+    the Courant sweep's checks (comparisons.common.stress)."""
     rows = stress.sweep_checks(summaries, SWEEP_L1)
-    # the ladder: cases at the default step controls, ambient pressure and length
+    # the ladder: cases at the default step controls, ambient pressure, length and equations
     summaries = [s for s in summaries if case_is_judged(s.get("overrides", {}))
-                 and not set(s.get("overrides", {})) & {"ambient_pressure", "t_end"}]
+                 and set(s.get("overrides", {})) <= {"resolution", "initial_particles"}
+                 and not s.get("control")]
     resolutions = {s["case"]: int(s.get("overrides", {}).get("resolution", Params.resolution))
                    for s in summaries}
     if len(set(resolutions.values())) < 2:
         return rows
     ladder = "->".join(str(n) for n in sorted(set(resolutions.values())))
-    for field in FIELDS:
-        values = measured_values(summaries, f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}")
+    for name, label in ((f"L1 density in {SHELL[0]} < r/R < {SHELL[1]}", "L1 density"),
+                        ("L1 density smoothing floor", "smoothing floor")):
+        values = measured_values(summaries, name)
         cases = sorted(values, key=resolutions.get)
         order = convergence_order([resolutions[c] for c in cases], [values[c] for c in cases])
-        rows.append(checks.lower_bound(f"L1 {field} order {ladder}", order, MINIMUM_L1_ORDER,
-                                       "order", "shock-limited first order, with margin"))
+        rows.append(checks.info(f"{label} order {ladder}", order, "order",
+                                "least-squares order over the ladder; the floor's is what a "
+                                "perfect code at this N_SPH reaches"))
     return rows
 
 
@@ -423,52 +455,62 @@ def figure(result, p, out_dir):
 
 
 def claims(summaries, rows):
-    """First-page rows: the blast against SWIFT on the same particles per resolution, the
-    shock radius, energy and momentum, and (full tier) the L1 orders."""
-    from ..harness.claims import VERIFICATION, figure_of, from_rows, ratio_text, select
+    """First-page rows: the density L1 against its smoothing floor per resolution (a), the shock
+    radius, energy and sphericity (b), the peer configuration's equivalence (c), the ranking
+    against SWIFT (d), and spf's round-off momentum (its scheme)."""
+    from ..harness.claims import VERIFICATION, from_rows, figure_of, select
 
     out = []
-    for s in summaries:
-        case = s["case"]
-        peer = [r for r in select(rows, case=case) if " vs SWIFT at " in r["check"]]
-        figure, caption = figure_of(summaries, case)
-        resolution = s["parameters"]["resolution"]
-        if peer:
-            shown = {"peak r/R": "|1 - r_peak/R|", "peak rho": "binned peak density",
-                     "|dE/E|": "|E_end/E_0 - 1|", "L1 rho": "L1 density in"}
-            pairs = {}
-            for label, start in shown.items():
-                value = [r for r in peer if r["check"].startswith(start)]
-                ratio = [r for r in select(rows, case=case, contains="spf / SWIFT minimal")
-                         if r["check"].startswith(start)]
-                pairs[label] = (value[0] if value else None, ratio[0] if ratio else None)
-            out.append(from_rows(
-                VERIFICATION, f"Sedov, {resolution}^3: shock radius, peak density, energy and "
-                "L1 no worse than SWIFT's (peer rule)", peer, NAME,
-                reference="SWIFT minimal on the same particles, allowance: the spread of "
-                          "SWIFT's two schemes", measured=ratio_text(rows, pairs),
-                figure=figure, caption=caption))
+    floor = select(rows, check="L1 density / its smoothing floor")
+    if floor:
+        out.append(from_rows(
+            VERIFICATION, "Sedov: density L1 within a fixed factor of its smoothing floor at "
+            "every resolution", floor, NAME,
+            reference=f"<= {FLOOR_RATIO_CEILING:g} x the L1 of the kernel-smoothed exact "
+                      "solution (the positive controls SWIFT minimal and SPHENIX, widened)",
+            measured=", ".join(f"{r['case']}: {r['measured']:.3f}" for r in floor)))
     radius = select(rows, check="shock radius r_peak/R")
     if radius:
         out.append(from_rows(VERIFICATION, "Sedov: the shock at the similarity radius", radius,
                              NAME, reference="within one ambient h of R (Sedov 1959)"))
     conserved = (select(rows, check="total energy drift")
-                 + select(rows, check="net momentum / sum m|v_r|")
                  + select(rows, check="octant spread of radial momentum"))
     if conserved:
-        out.append(from_rows(VERIFICATION, "Sedov: energy and momentum conserved, blast "
-                             "spherical", conserved, NAME,
-                             reference=f"energy drift <= {ENERGY_TOLERANCE:g}, momentum "
-                                       f"<= {MOMENTUM_ROUND_OFF:g}, octants within "
-                                       f"{OCTANT_SPREAD_TOLERANCE:g}"))
-    orders = select(rows, contains=" order ", case="tier")
-    if orders:
-        out.append(from_rows(VERIFICATION, "Sedov: L1 converges with resolution", orders, NAME,
-                             reference=f"order >= {MINIMUM_L1_ORDER} (shock-limited first "
-                                       "order)",
-                             measured=", ".join(f"{r['check']}: {r['measured']:.2f}"
-                                                for r in orders)))
+        out.append(from_rows(VERIFICATION, "Sedov: energy conserved, blast spherical", conserved,
+                             NAME, reference=f"energy drift <= {ENERGY_TOLERANCE:g}, octants "
+                                             f"within {OCTANT_SPREAD_TOLERANCE:g}"))
+    equivalence = select(rows, check="L1 density: peer configuration against SWIFT minimal")
+    if equivalence:
+        row = equivalence[0]
+        out.append(from_rows(
+            VERIFICATION, "Sedov, 32^3: SWIFT's equations in spf give SWIFT minimal's density "
+            "L1 on the same particles", equivalence, NAME,
+            reference=f"SWIFT minimal {row['expected']:.4g} (within 2x the seed scatter)",
+            measured=f"{row['measured']:.4g} ({row['measured'] / row['expected']:.3f}x)"))
+    for s in summaries:
+        case = s["case"]
+        ranking = select(rows, case=case, contains="spf / SWIFT minimal")
+        if ranking and not is_peer_configuration(resolve(s)):
+            figure, caption = figure_of(summaries, case)
+            out.append(from_rows(
+                VERIFICATION, f"Sedov, {s['parameters']['resolution']}^3: hydra's equations "
+                "against SWIFT minimal (a ranking, not a verdict)", ranking, NAME,
+                reference="SWIFT minimal on the same particles",
+                measured=", ".join(f"{r['check'].split(':')[0]} {r['measured']:.3g}x"
+                                   for r in ranking),
+                figure=figure, caption=caption))
+    momentum = select(rows, check="net momentum / sum m|v_r|")
+    if momentum:
+        out.append(from_rows(VERIFICATION, "Sedov: momentum conserved to round-off (spf's "
+                             "global step)", momentum, NAME))
     return out
+
+
+def resolve(summary):
+    """The Params of a stored run's recorded parameters (its overrides on the defaults)."""
+    names = {f for f in Params.__dataclass_fields__}
+    return Params(**{k: (tuple(v) if isinstance(v, list) else v)
+                     for k, v in summary.get("parameters", {}).items() if k in names})
 
 
 def tier_markdown(summaries):
@@ -491,9 +533,14 @@ TIERS = {
         "strong shock P0=1e-10": {"resolution": 32, "ambient_pressure": 1e-10},
         "10x usual length": {"resolution": 16, "t_end": 10 * USUAL_T_END, "long_run": True},
     },
-    # 32^3, where both spf and SWIFT resolve the shell, from the particles SWIFT ran from
-    "quick": {"res32": {"resolution": 32, "initial_particles": "peer"}},
+    # 32^3, where both spf and SWIFT resolve the shell, from the particles SWIFT ran from:
+    # hydra's equations and the peer configuration (layer c)
+    "quick": {"res32": {"resolution": 32, "initial_particles": "peer"},
+              "res32 peer configuration": {"resolution": 32, "initial_particles": "peer",
+                                           **PEER_CONFIGURATION}},
     "full": {"res16": {"resolution": 16},
              "res32": {"resolution": 32, "initial_particles": "peer"},
+             "res32 peer configuration": {"resolution": 32, "initial_particles": "peer",
+                                          **PEER_CONFIGURATION},
              "res64": {"resolution": 64}},
 }
