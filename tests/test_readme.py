@@ -4,6 +4,8 @@ import importlib.util
 import json
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 spec = importlib.util.spec_from_file_location("update_readme", ROOT / "tools" / "update_readme.py")
 update_readme = importlib.util.module_from_spec(spec)
@@ -37,3 +39,83 @@ def test_a_changed_report_changes_the_block(tmp_path):
     summary["headline"] = "4 of 4 checks passed"
     (tmp_path / "quick" / "summary.json").write_text(json.dumps(summary))
     assert update_readme.updated(new, tmp_path) != new
+
+
+# --- the committed reports describe the code checked out ------------------------------------
+
+def _store_run(folder, scene, case, code_hash, revision="0" * 12):
+    run = folder / scene / case
+    run.mkdir(parents=True)
+    (run / "params.json").write_text(json.dumps({"code": {"code_hash": code_hash,
+                                                          "revision": revision}}))
+
+
+def test_the_quick_report_was_made_by_this_code():
+    """Each run stored in reports/quick was made by the code checked out: its recorded code hash
+    is the scene's current one (nothing is run). An engine change lands with its rebuilt quick
+    report (spf verify --tier quick --out reports/quick, then python tools/update_readme.py)."""
+    from comparisons.harness.staleness import current_hash, stored_runs
+
+    runs = stored_runs(ROOT / "reports" / "quick")
+    assert runs, "reports/quick holds no stored runs"
+    stale = [f"{r.scene}/{r.case} (stored {r.code_hash or 'none'}, current "
+             f"{current_hash(r.scene)})" for r in runs if r.code_hash != current_hash(r.scene)]
+    assert not stale, (f"{len(stale)} of {len(runs)} runs in reports/quick were made by other "
+                       "code; rebuild it: spf verify --tier quick --out reports/quick && "
+                       "python tools/update_readme.py. Stale: " + "; ".join(stale))
+
+
+def test_staleness_is_read_from_the_stored_hashes(tmp_path):
+    from comparisons.harness.staleness import current_hash, folder_stale_line
+
+    _store_run(tmp_path, "sod", "res32", current_hash("sod"))
+    _store_run(tmp_path, "glass", "default", current_hash("glass"))
+    assert folder_stale_line(tmp_path) == ""  # fresh: nothing said
+    _store_run(tmp_path, "sedov", "res32", "0" * 16)  # as if older code had made it
+    line = folder_stale_line(tmp_path)
+    assert line.startswith("STALE: 1 of 3 runs") and "sedov (1)" in line and "sod" not in line
+
+
+def test_a_stale_report_opens_its_readme_block_saying_so(tmp_path):
+    from comparisons.harness.staleness import current_hash
+
+    summary = {"headline": "1 of 1 checks passed", "provenance": ["runs: 1"], "claims": [],
+               "runs": [{"scene": "sod", "case": "res32", "out_dir": "sod/res32"}]}
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "summary.json").write_text(json.dumps(summary))
+    _store_run(tmp_path / "full", "sod", "res32", current_hash("sod"))
+    begin = update_readme.MARKER.format(tier="full", edge="begin")
+    end = update_readme.MARKER.format(tier="full", edge="end")
+    fresh = update_readme.updated(f"{begin}\n{end}\n", tmp_path)
+    assert "STALE" not in fresh
+    _store_run(tmp_path / "full", "sod", "res64", "0" * 16)
+    summary["runs"].append({"scene": "sod", "case": "res64", "out_dir": "sod/res64"})
+    (tmp_path / "full" / "summary.json").write_text(json.dumps(summary))
+    stale = update_readme.updated(f"{begin}\n{end}\n", tmp_path)
+    first = stale.split("\n")[2]
+    assert first.startswith("**STALE: 1 of 2 runs") and "sod (1)" in first
+
+
+# --- a user's run never rewrites a committed file ---------------------------------------------
+
+def _ignored_by_git(path):
+    import subprocess
+
+    result = subprocess.run(["git", "check-ignore", "-q", str(path)], cwd=ROOT)
+    if result.returncode == 128:
+        pytest.skip("not a git checkout")
+    return result.returncode == 0
+
+
+def test_verify_and_bench_write_untracked_folders_by_default(tmp_path, monkeypatch):
+    """The README's first command (spf verify --tier quick) and spf bench write where git does
+    not look, so the test command after them finds the committed reports as committed."""
+    from comparisons.harness import bench, verify
+
+    monkeypatch.chdir(tmp_path)  # the defaults are relative to the working folder
+    outcome = verify.verify("quick", ["clump_relax"], log=lambda *_: None)  # no cases: no run
+    default = outcome.out
+    assert not str(default).startswith("reports") and _ignored_by_git(default / "results.csv")
+    for quick in (True, False):
+        assert _ignored_by_git(bench.default_out(quick) / "bench.csv")
+    assert _ignored_by_git(".venv/bin/python")  # the README's virtual environment

@@ -93,7 +93,7 @@ def test_stored_only_writes_a_new_folder_and_keeps_its_source(small_report, tmp_
     before = {p: p.stat().st_mtime_ns for p in out.iterdir() if p.is_file()}
     monkeypatch.chdir(tmp_path)
     outcome = verify("quick", SMALL, stored_only=True, source=out, **QUIET)
-    assert outcome.out.resolve() == tmp_path / "reports" / "quick-rebuilt"
+    assert outcome.out.resolve() == tmp_path / "runs" / "verify" / "quick-rebuilt"
     assert (outcome.out / "report.html").exists()
     assert before == {p: p.stat().st_mtime_ns for p in out.iterdir() if p.is_file()}
 
@@ -104,9 +104,30 @@ def test_a_verify_that_ran_no_checks_says_so(tmp_path):
 
 
 def test_a_report_of_nothing_prints_no_discussions(tmp_path):
-    verify("quick", ["clump_relax"], tmp_path / "none", **QUIET)
-    text = (tmp_path / "none" / "report.md").read_text()
+    from comparisons.harness import report
+
+    planned, scenes = verify_module.plan("quick", ["clump_relax"], tmp_path)  # no quick cases
+    text = report.markdown(verify_module.judge("quick", planned, scenes, tmp_path, 0.0))
     assert "## clump_relax" not in text and "Discussion" not in text
+
+
+@pytest.mark.parametrize("existing", [False, True])
+def test_a_verify_that_ran_no_checks_leaves_nothing_in_out(tmp_path, existing):
+    out = tmp_path / "none"
+    if existing:
+        out.mkdir()
+        (out / "notes.txt").write_text("mine")
+    outcome = verify("quick", ["clump_relax"], out, **QUIET)
+    assert outcome.status == NO_CHECKS
+    if existing:
+        assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    else:
+        assert not out.exists()
+    # a stored-only rebuild whose every run is unusable, likewise
+    rebuilt = tmp_path / "rebuilt"
+    outcome = verify("quick", SMALL, rebuilt, stored_only=True, source=tmp_path / "empty",
+                     **QUIET)
+    assert outcome.status == NO_CHECKS and not rebuilt.exists()
 
 
 def test_jobs_give_the_same_rows_as_a_serial_run(small_report, tmp_path):
@@ -151,3 +172,106 @@ def test_a_report_of_two_tiers_reuses_the_runs_they_share(small_report, tmp_path
     assert set(table["case"]) == {"plummer_1000", "hernquist_1000"}  # full's others: not run
     assert outcome.status == SOME_FAILED and "2 cases not run" in outcome.message
     assert json.loads((tmp_path / "both" / "summary.json").read_text())["tier"] == "quick+full"
+
+
+# --- where a verify reads and writes, and what its end says ---------------------------------
+
+def _copy_runs(source, target, cases=("plummer_1000", "hernquist_1000")):
+    for case in cases:
+        folder = target / "gravity_forces" / case
+        folder.mkdir(parents=True)
+        for name in ("params.json", "metrics.json"):
+            (folder / name).write_text((source / "gravity_forces" / case / name).read_text())
+
+
+def test_stored_only_finds_the_committed_report_of_several_tiers(small_report, tmp_path):
+    _, out = small_report
+    reports = tmp_path / "reports"
+    _copy_runs(out, reports / "full")  # the report of two tiers lives in reports/full
+    (reports / "full" / "summary.json").write_text(json.dumps({"tier": "quick+full"}))
+    _copy_runs(out, reports / "other")
+    (reports / "other" / "summary.json").write_text(json.dumps({"tier": "stress"}))
+    found = verify_module.committed_source(("quick", "full"), ["gravity_forces"], reports)
+    assert found == reports / "full"
+    assert verify_module.committed_source("stress", ["gravity_forces"], reports) == (
+        reports / "other")
+    with pytest.raises(verify_module.StoredRunError, match="--from DIR"):
+        verify_module.committed_source("ablation", ["gravity_forces"], reports)
+
+
+def test_stored_only_of_two_tiers_with_no_report_of_them_asks_for_from(tmp_path, capsys,
+                                                                       monkeypatch):
+    from comparisons.harness.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    code = main(["verify", "--tier", "full", "--tier", "ablation", "--stored-only",
+                 "--only", "gravity_forces"])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--from" in err
+
+
+def test_keep_stale_judges_old_runs_and_the_first_line_says_they_are_stale(small_report,
+                                                                           tmp_path):
+    _, out = small_report
+    copy = tmp_path / "copy"
+    _copy_runs(out, copy)
+    params_path = copy / "gravity_forces" / "plummer_1000" / "params.json"
+    params = json.loads(params_path.read_text())
+    params["code"]["code_hash"] = "0" * 16  # as if older engine code had made it
+    params_path.write_text(json.dumps(params))
+    left_out = verify("quick", SMALL, tmp_path / "a", stored_only=True, source=copy, **QUIET)
+    kept = verify("quick", SMALL, tmp_path / "b", stored_only=True, source=copy,
+                  keep_stale=True, **QUIET)
+    assert "1 cases not run" in left_out.message and "not run" not in kept.message
+    for folder, ending in ((tmp_path / "a", "left out of the verdicts"),
+                           (tmp_path / "b", "rebuild the runs to judge it")):
+        first = (folder / "report.md").read_text().split("\n")[2]
+        assert first.startswith("**STALE: 1 of 2 runs") and "gravity_forces (1)" in first
+        assert ending in first
+        assert json.loads((folder / "summary.json").read_text())["stale"] == first.strip("*")
+    fresh = verify("quick", SMALL, tmp_path / "c", stored_only=True, source=out, **QUIET)
+    assert "STALE" not in (fresh.out / "report.md").read_text()
+
+
+def test_the_end_of_verify_names_the_failures_and_the_report(tmp_path):
+    outcome = verify_module.Outcome(
+        SOME_FAILED, tmp_path / "quick", 49, 47, "47 of 49 checks passed",
+        failing_claims=["Sod, resolution 32: L1 no worse than SWIFT's"],
+        failing_checks=["sod / res32: L1 density", "sod / res32: L1 pressure"])
+    lines = verify_module.closing_lines(outcome)
+    assert lines[0] == "SOME CHECKS FAILED (47 of 49 checks passed)"
+    assert "  FAIL  Sod, resolution 32: L1 no worse than SWIFT's" in lines
+    assert any(str(tmp_path / "quick" / "report.html") in line for line in lines)
+    many = verify_module.Outcome(SOME_FAILED, tmp_path, 99, 0, "0 of 99 checks passed",
+                                 failing_checks=[f"s / c: check {i}" for i in range(99)])
+    lines = verify_module.closing_lines(many)
+    assert len(lines) <= verify_module.CLOSING_LINES + 5 and "79 more" in " ".join(lines)
+
+
+def test_the_end_of_verify_compares_its_verdicts_with_the_committed_report(small_report,
+                                                                           tmp_path, capsys):
+    from comparisons.harness.cli import main
+
+    _, out = small_report
+    committed = tmp_path / "reports" / "quick"
+    committed.mkdir(parents=True)
+    table = pd.read_csv(out / "results.csv", keep_default_na=False, dtype=str)
+    flipped = table.index[table["kind"] != "info"][0]
+    table.loc[flipped, "passed"] = "False" if table.loc[flipped, "passed"] == "True" else "True"
+    table.to_csv(committed / "results.csv", index=False)
+    outcome = verify("quick", SMALL, tmp_path / "mine", stored_only=True, source=out,
+                     compare_with=tmp_path / "reports", **QUIET)
+    assert outcome.committed == committed and len(outcome.changed_verdicts) == 1
+    assert table.loc[flipped, "check"] in outcome.changed_verdicts[0]
+    # through the command line: the report's path and the committed one's comparison
+    code = main(["verify", "--only", *SMALL, "--stored-only", "--from", str(out), "--out",
+                 str(tmp_path / "cli")])
+    printed = capsys.readouterr().out
+    assert code in (0, 1) and str(tmp_path / "cli" / "report.html") in printed
+
+
+def test_a_bench_of_another_revision_is_left_out_of_the_report(tmp_path):
+    (tmp_path / "bench").mkdir()
+    (tmp_path / "bench" / "bench.csv").write_text("scene\n")
+    (tmp_path / "bench" / "bench.json").write_text(json.dumps({"git_revision": "aaaa"}))
+    assert verify_module._bench_section(tmp_path, [{"revision": "bbbb"}]) == ""

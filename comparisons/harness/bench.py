@@ -298,8 +298,11 @@ def _write_markdown(out):
 
 
 def default_out(quick):
-    """reports/quick/bench or reports/full/bench: beside the verification report of the tier."""
-    return Path("reports") / ("quick" if quick else "full") / "bench"
+    """runs/verify/quick/bench or runs/verify/full/bench: beside the verification report of the
+    tier that ``spf verify`` writes by default (untracked), never a committed report."""
+    from .verify import RUNS_FOLDER
+
+    return RUNS_FOLDER / ("quick" if quick else "full") / "bench"
 
 
 def replot(out):

@@ -153,18 +153,22 @@ def _score(args):
 def _verify(args):
     from spf.errors import InputError
 
-    from .verify import StoredRunError, verify
+    from .verify import StoredRunError, closing_lines, verify
 
+    if args.keep_stale and not args.stored_only:
+        raise InputError("--keep-stale applies only with --stored-only (a rebuild from stored "
+                         "runs); a verify that runs cases judges only runs of this code")
     try:
         outcome = verify(args.tier or ["quick"], args.only, args.out, resume=args.resume,
                          stored_only=args.stored_only, source=args.source, jobs=args.jobs,
-                         executor=args.executor, scheduler=args.scheduler)
+                         executor=args.executor, scheduler=args.scheduler,
+                         keep_stale=args.keep_stale)
     except StoredRunError as error:
         raise InputError(str(error)) from None
     if outcome.status == EXIT_USAGE:
         raise InputError(outcome.message)
-    _out(f"report: {outcome.out / 'report.md'}  results: {outcome.out / 'results.csv'}  "
-         f"{'ALL PASSED' if outcome.status == 0 else 'SOME CHECKS FAILED'} ({outcome.message})")
+    for line in closing_lines(outcome):
+        _out(line)
     return outcome.status
 
 
@@ -327,20 +331,28 @@ def build_parser():
                         "and the paper's models, hours; stress: numerical stability; "
                         "ablation: the drag suite's unstated choices. Repeat it for one "
                         "report of several tiers (--tier full --tier ablation: "
-                        "reports/full+ablation; a model two tiers share runs once)")
+                        "runs/verify/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
-    p.add_argument("--out", metavar="DIR", help="output folder (default reports/TIER, or "
-                   "reports/TIER+TIER for several)")
+    p.add_argument("--out", metavar="DIR", help="output folder (default runs/verify/TIER, "
+                   "untracked, or runs/verify/TIER+TIER for several; the committed reports "
+                   "are made with --out reports/TIER). The end of the run names the verdicts "
+                   "that differ from the committed report's")
     p.add_argument("--resume", action="store_true",
                    help="reuse finished cases in DIR whose stored parameters match (the full "
                         "tier takes hours; an interrupted run picks up where it stopped)")
     p.add_argument("--stored-only", action="store_true",
                    help="run nothing: build the report from the stored cases in --from (default "
-                        "reports/TIER) into --out (default reports/TIER-rebuilt, never the "
+                        "the committed report of the tiers: reports/TIER, or the report under "
+                        "reports/ made of them, e.g. reports/full for --tier full --tier "
+                        "ablation) into --out (default runs/verify/TIER-rebuilt, never the "
                         "committed report unless --out names it); cases whose parameters or "
                         "code hash differ are listed as stale and left out of the verdicts")
     p.add_argument("--from", dest="source", metavar="DIR",
                    help="with --stored-only: the folder holding the stored runs")
+    p.add_argument("--keep-stale", action="store_true",
+                   help="with --stored-only: judge stored runs made by other code too (their "
+                        "parameters must match); the report's first line says which are "
+                        "stale and since which revision")
     p.add_argument("--jobs", type=_positive_int, default=1, metavar="N",
                    help="run N cases at once in separate processes, one numba thread each "
                         "(default 1)")
@@ -396,7 +408,9 @@ def build_parser():
     p.add_argument("--quick", action="store_true",
                    help="small resolutions and few knobs, the cheap scenes only (minutes)")
     p.add_argument("--out", metavar="DIR",
-                   help="output folder (default reports/full/bench; --quick reports/quick/bench)")
+                   help="output folder (default runs/verify/full/bench, --quick "
+                        "runs/verify/quick/bench: beside the untracked report of 'spf verify', "
+                        "which then shows them; the committed ones: --out reports/TIER/bench)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
     p.add_argument("--repeats", type=_positive_int, metavar="N",
                    help="runs per point, the least CPU time kept (default 1 quick, 2 full)")

@@ -90,8 +90,10 @@ def markdown(model):
     """The report as markdown. ``model`` is a dict built by harness.verify (see there)."""
     claims, rows = model["claims"], model["rows"]
     judged = [r for r in rows if r["kind"] != "info"]
-    out = [f"# spf verification report ({model['tier']} tier)", "",
-           headline(claims, judged), ""]
+    out = [f"# spf verification report ({model['tier']} tier)", ""]
+    if model.get("stale"):  # runs made by other code (harness/staleness.py): said first
+        out += [f"**{model['stale']}**", ""]
+    out += [headline(claims, judged), ""]
     out += [f"- {line}" for line in model["provenance"]] + [""]
     for section in (PAPER, VERIFICATION):
         group = [c for c in claims if c.section == section]

@@ -7,10 +7,15 @@ a scene without TIERS runs its defaults in the quick and full tiers.
 Stored runs: with ``resume`` (or ``stored_only``) a finished case in the run folder is reused
 only when its recorded parameters AND the content hash of the code that made it
 (harness/provenance.py) equal the current ones; otherwise it is run again (``resume``) or listed
-as stale and left out of the verdicts (``stored_only``). ``stored_only`` reads the runs from
-``source`` (default reports/TIER) and writes the report to a new folder (default
-reports/TIER-rebuilt), so that a rebuild never overwrites the committed report unless ``out``
-names it.
+as stale and left out of the verdicts (``stored_only``; with ``keep_stale`` too they are judged,
+and the report's first line says they are stale and since which revision).
+
+Where it writes: a verify writes by default to runs/verify/TIER (untracked: /runs/ is in
+.gitignore), so that a user's run never rewrites a committed report; the committed reports
+(reports/TIER) are made with an explicit ``out``. ``stored_only`` reads the runs from ``source``
+(default: the committed report of the tiers, ``committed_source``) and writes the report to
+runs/verify/TIER-rebuilt unless ``out`` names a folder. A verify that ran no checks leaves no
+report behind (and removes the folder it made, when nothing ran into it).
 
 Cases are independent: ``jobs`` > 1 runs them in that many processes (one numba thread each),
 and ``executor="dask"`` sends them to a dask.distributed scheduler; the rows are the same
@@ -49,6 +54,9 @@ TIERS = ("quick", "full", "stress", "ablation")
 EXECUTORS = ("local", "dask")
 # Exit statuses of a verify (the CLI returns them).
 ALL_PASSED, SOME_FAILED, NO_CHECKS = 0, 1, 2
+RUNS_FOLDER = Path("runs") / "verify"  # a verify's default output: untracked (.gitignore /runs/)
+COMMITTED_FOLDER = Path("reports")  # the committed reports, one folder each (reports/TIER)
+CLOSING_LINES = 20  # the failures the end of a verify names, one a line: at most a screen
 
 
 @dataclass
@@ -59,6 +67,10 @@ class Outcome:
     passed: int = 0
     message: str = ""
     runs: list = field(default_factory=list)
+    failing_claims: list = field(default_factory=list)  # titles of the claims that FAIL
+    failing_checks: list = field(default_factory=list)  # "scene / case: check" of FAIL rows
+    changed_verdicts: list = field(default_factory=list)  # against the committed report
+    committed: Path = None  # the committed report compared with (None: none or the same)
 
 
 def cases(scene, tier):
@@ -85,9 +97,10 @@ class StoredRunError(ValueError):
     """A stored run's files are unreadable (the CLI reports it as an input error, exit 2)."""
 
 
-def stored_summary(scene, overrides, run_dir):
+def stored_summary(scene, overrides, run_dir, keep_stale=False):
     """(summary, reason): the stored summary of this case when its parameters and code hash
-    match the current ones, else (None, why not)."""
+    match the current ones, else (None, why not); with ``keep_stale`` also when only the code
+    hash differs (the reason then starts "stale")."""
     metrics, params = run_dir / "metrics.json", run_dir / "params.json"
     if not (metrics.exists() and params.exists()):
         return None, "no stored run"
@@ -101,7 +114,8 @@ def stored_summary(scene, overrides, run_dir):
     stored_hash = stored.get("code", {}).get("code_hash")
     current = code_hash(scene.__name__)
     if stored_hash != current:
-        return None, f"code differs (stored {stored_hash or 'none recorded'}, current {current})"
+        reason = f"code differs (stored {stored_hash or 'none recorded'}, current {current})"
+        return (_read_json(metrics), f"stale: {reason}") if keep_stale else (None, reason)
     return _read_json(metrics), "reused"
 
 
@@ -265,37 +279,74 @@ def result_row(scene, check, default_case=""):
     return {"scene": scene.NAME, **{k: row[k] for k in RESULT_COLUMNS[1:]}}
 
 
+def committed_source(tier, scenes, reports=COMMITTED_FOLDER):
+    """The committed report folder that holds the stored runs of ``tier`` for ``scenes`` (the
+    scene names that have cases in it): reports/TIER, or a report under ``reports`` whose
+    summary.json names these tiers (reports/full holds "full+ablation"); among them the first
+    with a run folder for the most of the scenes. A StoredRunError, one line naming the
+    ``--from`` it needs, when none holds any."""
+    label = tier_label(tier)
+    candidates = [Path(reports) / label] if (Path(reports) / label).is_dir() else []
+    for summary in sorted(Path(reports).glob("*/summary.json")):
+        try:
+            made_of = json.loads(summary.read_text()).get("tier")
+        except (OSError, ValueError):
+            continue
+        if made_of == label and summary.parent not in candidates:
+            candidates.append(summary.parent)
+    held = [(sum((folder / name).is_dir() for name in scenes), -i, folder)
+            for i, folder in enumerate(candidates)]
+    if not held or max(held)[0] == 0:
+        raise StoredRunError(f"--stored-only: no report under {reports}/ holds stored runs of "
+                             f"the tiers {label} for {', '.join(scenes) or 'these scenes'}; "
+                             "name the folder that does with --from DIR")
+    return max(held)[2]
+
+
 def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resume=False,
-           stored_only=False, source=None, jobs=1, executor="local", scheduler=None):
+           stored_only=False, source=None, jobs=1, executor="local", scheduler=None,
+           keep_stale=False, compare_with=COMMITTED_FOLDER):
     """Run (or reuse) every case of the tier (or tiers) and judge it and write the report; an
-    Outcome."""
+    Outcome. ``compare_with``: the folder of committed reports whose verdicts the Outcome
+    compares with (None: no comparison)."""
     tier = tier_label(tier)  # fails on an unknown name
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid: {', '.join(EXECUTORS)}")
-    default = Path("reports") / tier
+    if keep_stale and not stored_only:
+        raise ValueError("keep_stale (--keep-stale) only applies to a stored-only rebuild")
     if stored_only:
-        source = Path(source or out_dir or default)
-        out = Path(out_dir or Path("reports") / f"{tier}-rebuilt")
+        if source is None:
+            with_cases = [name for name in (only or scene_names())
+                          if any(cases(get_scene(name), t) for t in tier_list(tier))]
+            source = committed_source(tier, with_cases)
+            log(f"[spf verify] reading the stored runs in {source}")
+        source = Path(source)
+        out = Path(out_dir or RUNS_FOLDER / f"{tier}-rebuilt")
     else:
-        source = out = Path(out_dir or default)
+        source = out = Path(out_dir or RUNS_FOLDER / tier)
     planned, scenes = plan(tier, only, source)
     start = time.perf_counter()
     for case in planned:
         if resume or stored_only:
-            case.summary, case.status = stored_summary(case.scene, case.overrides, case.run_dir)
+            case.summary, case.status = stored_summary(case.scene, case.overrides, case.run_dir,
+                                                       keep_stale)
             if case.summary is not None:
-                log(f"[spf verify] {case.scene.NAME} / {case.name}: stored result reused")
+                log(f"[spf verify] {case.scene.NAME} / {case.name}: stored result "
+                    + ("reused" if case.status == "reused" else f"used, {case.status}"))
             elif stored_only:
                 log(f"[spf verify] {case.scene.NAME} / {case.name}: not used ({case.status})")
+    existed = out.exists()
+    before = set(out.iterdir()) if existed else set()
     out.mkdir(parents=True, exist_ok=True)
     execute([c for c in planned if c.summary is None and not stored_only], jobs, executor,
             scheduler, log)
     model = judge(tier, planned, scenes, out, time.perf_counter() - start)
-    write(model, out)
+    model["stale"] = stale_line(planned, keep_stale)
     judged = [r for r in model["rows"] if r["kind"] != "info"]
     passed = sum(r["passed"] is True for r in judged)
     missing = [c for c in planned if c.summary is None]
     if not judged:
+        _remove_new(out, existed, before)  # exit 2 leaves no report (the runs made stay)
         message = (f"verify ran no checks: the tier {tier!r} has no cases for "
                    f"{', '.join(s.NAME for s in scenes)}" if not planned else
                    "verify ran no checks: no case of the tier has a usable result"
@@ -303,11 +354,104 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                    "verify ran no checks: its cases measured values only (info rows), none "
                    "is judged alone")
         return Outcome(NO_CHECKS, out, 0, 0, message, model["runs"])
+    write(model, out)
     ok = passed == len(judged) and not missing
     message = (f"{passed} of {len(judged)} checks passed"
                + (f"; {len(missing)} cases not run" if missing else ""))
+    committed = Path(compare_with) / tier if compare_with is not None else None
+    if committed is None or not (committed / "results.csv").exists() or (
+            committed.resolve() == out.resolve()):
+        committed = None
     return Outcome(ALL_PASSED if ok else SOME_FAILED, out, len(judged), passed, message,
-                   model["runs"])
+                   model["runs"],
+                   failing_claims=[c.title for c in model["claims"] if c.verdict == "FAIL"],
+                   failing_checks=[f"{r['scene']} / {r['case']}: {r['check']}" for r in judged
+                                   if r["passed"] is not True],
+                   changed_verdicts=(verdict_changes(committed / "results.csv", model["rows"])
+                                     if committed else []),
+                   committed=committed)
+
+
+def stale_line(planned, kept):
+    """The report's first line when stored runs were made by other code (staleness.py): which,
+    since which revision, and whether they were judged (``kept``) or left out; "" if none."""
+    from .staleness import StoredRun, stale, stale_line as line
+
+    runs = []
+    for c in planned:
+        if c.status.startswith(("stale", "code differs")):
+            code = _read_json(c.run_dir / "params.json").get("code", {})
+            runs.append(StoredRun(c.scene.NAME, c.name, code.get("code_hash") or "",
+                                  code.get("revision") or code.get("git_revision") or ""))
+    return line(stale(runs), len(planned), kept)
+
+
+def _remove_new(out, existed, before):
+    """Remove the report files and figures a verify wrote into ``out`` (entries that were not
+    there before it), but no run folder; and ``out`` itself when it made it and it is empty."""
+    import shutil
+
+    if not out.exists():
+        return
+    for entry in set(out.iterdir()) - before:
+        if entry.is_dir():
+            if not any(entry.rglob("metrics.json")):  # figures or empty folders, no run
+                shutil.rmtree(entry)
+        else:
+            entry.unlink()
+    if not existed and not any(out.iterdir()):
+        out.rmdir()
+
+
+def verdict_changes(committed_csv, rows):
+    """Lines naming each judged row whose verdict differs from the committed report's
+    (results.csv) for the same scene, case and check; rows in only one of them are not
+    compared (an --only, a new check)."""
+    try:
+        table = pd.read_csv(committed_csv, keep_default_na=False, dtype=str)
+    except (OSError, ValueError):
+        return []
+    before = {(r["scene"], r["case"], r["check"]): r["passed"] for r in table.to_dict("records")
+              if r["kind"] != "info"}
+    changes = []
+    for r in rows:
+        key = (r["scene"], r["case"], r["check"])
+        if r["kind"] == "info" or key not in before:
+            continue
+        now = "True" if r["passed"] is True else "False"
+        if before[key] != now:
+            changes.append(f"{r['scene']} / {r['case']}: {r['check']}: "
+                           f"{'PASS' if before[key] == 'True' else 'FAIL'} in the committed "
+                           f"report, {'PASS' if now == 'True' else 'FAIL'} here")
+    return changes
+
+
+def closing_lines(outcome):
+    """What the end of ``spf verify`` prints: the verdict, the failing claims (or, without
+    claims, the failing checks) a line each, at most CLOSING_LINES of them, where report.html
+    is, and how this report compares with the committed one."""
+    verdict = "ALL PASSED" if outcome.status == ALL_PASSED else "SOME CHECKS FAILED"
+    lines = [f"{verdict} ({outcome.message})"]
+    named, noun = ((outcome.failing_claims, "claims") if outcome.failing_claims
+                   else (outcome.failing_checks, "checks"))
+    if named:
+        lines.append(f"failing {noun} ({len(named)}):")
+        lines += [f"  FAIL  {name}" for name in named[:CLOSING_LINES]]
+        if len(named) > CLOSING_LINES:
+            lines.append(f"  ... and {len(named) - CLOSING_LINES} more (in report.html)")
+    lines.append(f"report: {outcome.out / 'report.html'} (open it in a browser; the rows, one a "
+                 f"line: {outcome.out / 'results.csv'})")
+    if outcome.committed is not None:
+        if outcome.changed_verdicts:
+            lines.append(f"{len(outcome.changed_verdicts)} verdicts differ from the committed "
+                         f"report {outcome.committed}:")
+            lines += [f"  {line}" for line in outcome.changed_verdicts[:CLOSING_LINES]]
+        else:
+            lines.append(f"every verdict the committed report {outcome.committed} also has "
+                         "is the same here")
+        lines.append(f"the values against it: git diff --no-index --word-diff "
+                     f"{outcome.committed / 'results.csv'} {outcome.out / 'results.csv'}")
+    return lines
 
 
 def judge(tier, planned, scenes, out, wall):
@@ -368,16 +512,27 @@ def judge(tier, planned, scenes, out, wall):
             "discussions": discussions, "tables": tables, "notices": notices,
             "provenance": provenance_lines(real_runs, wall, tier, scenes,
                                            run_span(real_runs, out)),
-            "cross_code": cross_code.build(real_runs, rows), "bench": _bench_section(out)}
+            "cross_code": cross_code.build(real_runs, rows),
+            "bench": _bench_section(out, real_runs)}
 
 
-def _bench_section(out):
+def _bench_section(out, runs):
     """The report's run-time-against-error section when ``spf bench --out OUT/bench`` stored
-    its results beside this report (timings only: no verdict depends on them)."""
+    its results beside this report (timings only: no verdict depends on them), and only when
+    the bench ran at the revision the runs were made at: timings of other code are left out."""
     from .bench_figures import bench_section
 
     bench_dir = Path(out) / "bench"
-    return bench_section(bench_dir, relative_to=out) if (bench_dir / "bench.csv").exists() else ""
+    if not (bench_dir / "bench.csv").exists():
+        return ""
+    try:
+        made_at = json.loads((bench_dir / "bench.json").read_text()).get("git_revision")
+    except (OSError, ValueError):
+        return ""
+    revisions = {s.get("revision") or s.get("git_revision") for s in runs}
+    if made_at not in revisions or len(revisions) != 1:
+        return ""
+    return bench_section(bench_dir, relative_to=out)
 
 
 # the stamp opening each run.log line (outputs.RunFolder.log; that module is run code, hashed)
@@ -449,7 +604,8 @@ def write(model, out):
     write_atomic(out / "results.csv", results_csv(model["rows"]))
     judged = [r for r in model["rows"] if r["kind"] != "info"]
     write_atomic(out / "summary.json", dumps(
-        {"tier": model["tier"], "provenance": model["provenance"],
+        {"tier": model["tier"], "stale": model.get("stale", ""),
+         "provenance": model["provenance"],
          "checks": len(judged), "passed": sum(r["passed"] is True for r in judged),
          "headline": report.headline(model["claims"], judged),
          "claims": [{"section": c.section, "scene": c.scene, "title": c.title,
