@@ -78,9 +78,9 @@ def metrics(result, p):
     kinetic, thermal, potential = relax.energies(result.particles, p)
     return [
         checks.upper_bound("total energy at end (bound if < 0)", kinetic + thermal + potential,
-                           0.0, "1e10 Msun (km/s)^2", "issue 4: the clump stays bound"),
+                           0.0, "1e10 Msun (km/s)^2", "the clump stays bound (energy < 0)"),
         checks.upper_bound("max |r_half(t)/r_half(0) - 1|", change, RADIUS_CHANGE_TOLERANCE,
-                           "fraction", "issue 4: radius within 10 % over 1 Gyr"),
+                           "fraction", "the clump holds its radius: within 10 % over 1 Gyr"),
         checks.lower_bound("half-mass radius at start", radius[0] / relax.KPC, 0.0, "kpc",
                            "recorded (paper sec. 4: clumps R ~ 70 kpc incl. smoothing)"),
     ]

@@ -94,7 +94,7 @@ def profile_rows(samples, p):
         rows.append(checks.upper_bound(
             f"{species}: max |rho(t)/rho(0) - 1| outside 2 softening lengths", change,
             PROFILE_TOLERANCE, "fraction",
-            f"issue 14: within 10 % over {p.evolve_time_gyr:g} Gyr; {shells_text(edges)}"
+            f"the halo holds: within 10 % over {p.evolve_time_gyr:g} Gyr; {shells_text(edges)}"
             f", at {PROFILE_SAMPLES} times; counting noise up to {noise:.3f} "
             f"({count.min()} particles in the emptiest shell)"))
         model_density = profile.model_shell_densities(p, group, edges)

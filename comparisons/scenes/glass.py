@@ -123,7 +123,7 @@ def metrics(result, p):
     v = np.sqrt(np.einsum("ij,ij->i", result.particles.velocity, result.particles.velocity))
     return [
         checks.upper_bound("density rms scatter", density_scatter(result.particles),
-                           DENSITY_SCATTER_TOLERANCE, "fraction", "issue 2: glass tests"),
+                           DENSITY_SCATTER_TOLERANCE, "fraction", "a usable glass: scatter < 1 %"),
         checks.relative("mean density", float(np.mean(rho)), 1.0, MEAN_DENSITY_TOLERANCE,
                         "code", "mass 1 in a unit box"),
         checks.upper_bound("rms velocity / c", float(np.sqrt(np.mean(v ** 2))) / p.sound_speed,

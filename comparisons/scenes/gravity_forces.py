@@ -109,7 +109,7 @@ def discussion(summaries, rows):
                             for k, v in medians.items())
             text.append(f"in {case} the median error grows from {values[0][1]:.1e} at theta = "
                         f"{values[0][0]:g} to {values[-1][1]:.1e} at theta = {values[-1][0]:g};")
-    text.append("the default opening angle is judged against issue 4's targets (median 1e-3, "
+    text.append("the default opening angle is judged against the accuracy targets (median 1e-3, "
                 "99th percentile 1e-2), and the cuspy Hernquist sphere tests the opening "
                 "criterion against a strong density contrast.")
     return " ".join(text)
@@ -127,13 +127,13 @@ def claims(summaries, rows):
         worst = max(r["measured"] for r in direct if "REBOUND" in r["check"])
         out.append(from_rows(VERIFICATION, "Gravity: direct summation equals REBOUND's", direct,
                              NAME, reference=f"per-particle force difference <= "
-                                             f"{REBOUND_RELATIVE_TOLERANCE:g} (issue 4)",
+                                             f"{REBOUND_RELATIVE_TOLERANCE:g}",
                              measured=f"{worst:.1e}"))
     if tree:
         medians = [r["measured"] for r in tree if "median" in r["check"]]
         out.append(from_rows(VERIFICATION, "Gravity: tree forces within the targets", tree, NAME,
                              reference=f"median <= {TREE_MEDIAN_TOLERANCE:g}, 99th percentile "
-                                       f"<= {TREE_P99_TOLERANCE:g} against REBOUND (issue 4)",
+                                       f"<= {TREE_P99_TOLERANCE:g} against REBOUND",
                              measured=f"median {max(medians):.1e} (worst sphere)",
                              figure=figure, caption=caption))
     return out
@@ -252,10 +252,10 @@ def metrics(result, p):
     rows = [
         checks.upper_bound("direct vs REBOUND: max relative force error", m["direct"].max(),
                            REBOUND_RELATIVE_TOLERANCE, "fraction",
-                           "REBOUND basic, same Plummer pair law (issue 4: <= 1e-12)"),
+                           "REBOUND basic, same Plummer pair law (target <= 1e-12)"),
         checks.upper_bound("direct: |net force| / mean particle force",
                            m["net_force"] / m["mean_force"], NET_FORCE_TOLERANCE, "fraction",
-                           "momentum conservation: pairs cancel (issue 4: < 1e-10)"),
+                           "momentum conservation: pairs cancel (target < 1e-10)"),
     ]
     for theta in sorted(p.thetas):
         errors = m["tree"][theta]
@@ -268,10 +268,10 @@ def metrics(result, p):
     rows += [
         checks.upper_bound(f"tree (default theta = {theta:g}): median relative error",
                            np.median(errors), TREE_MEDIAN_TOLERANCE, "fraction",
-                           "REBOUND basic (issue 4: <= 1e-3)"),
+                           "REBOUND basic (target <= 1e-3)"),
         checks.upper_bound(f"tree (default theta = {theta:g}): 99th percentile "
                            "relative error", np.percentile(errors, 99), TREE_P99_TOLERANCE,
-                           "fraction", "REBOUND basic (issue 4: <= 1e-2)"),
+                           "fraction", "REBOUND basic (target <= 1e-2)"),
     ]
     return rows
 

@@ -145,7 +145,7 @@ def claims(summaries, rows):
     envelope = max(r["measured"] for r in judged if "envelope" in r["check"])
     return [from_rows(VERIFICATION, "Gravity: orbits agree with REBOUND's leapfrog", judged, NAME,
                       reference="within the round-off envelope; energy <= "
-                                f"{ENERGY_TOLERANCE:g} (issue 4)",
+                                f"{ENERGY_TOLERANCE:g}",
                       measured=f"{envelope:.2g} of the envelope", figure=figure,
                       caption=caption)]
 
@@ -270,10 +270,10 @@ def metrics(result, p):
     rows = [
         checks.upper_bound("spf: max |E(t)/E(0) - 1|", np.max(np.abs(m["spf_energy_error"])),
                            ENERGY_TOLERANCE, "fraction",
-                           "softened energy, reference.rebound_adapter (issue 4: <= 1e-4)"),
+                           "softened energy, reference.rebound_adapter (target <= 1e-4)"),
         checks.upper_bound("REBOUND leapfrog, same start: max |E(t)/E(0) - 1|",
                            np.max(np.abs(m["rebound_energy_error"])), ENERGY_TOLERANCE,
-                           "fraction", "softened energy (issue 4: <= 1e-4)"),
+                           "fraction", "softened energy (target <= 1e-4)"),
         checks.upper_bound("max over t of rms|x_spf - x_REBOUND| / round-off envelope",
                            np.max(m["conjugate"][1:] / roundoff_envelope(p, t[1:])), 1.0,
                            "fraction", f"envelope eps_mach exp(lambda t)/(lambda dt), lambda = "

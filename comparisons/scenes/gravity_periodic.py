@@ -111,7 +111,7 @@ def claims(summaries, rows):
     figure, caption = figure_of(summaries, summaries[0]["case"])
     return [from_rows(VERIFICATION, "Gravity: periodic P3M forces against the Ewald sum", judged,
                       NAME, reference=f"rms <= {PERIODIC_RMS_TOLERANCE:g}, 99th percentile <= "
-                                      f"{PERIODIC_P99_TOLERANCE:g} (issue 4)",
+                                      f"{PERIODIC_P99_TOLERANCE:g} against the Ewald sum",
                       measured=f"rms {rms:.1e} (worst distribution)", figure=figure,
                       caption=caption)]
 
@@ -204,10 +204,10 @@ def metrics(result, p):
              f"r_cut {defaults['cutoff_splits']:g} r_s, interlace {defaults['interlace']})")
     rows = [
         checks.upper_bound(f"{label}: rms relative force error", rms, PERIODIC_RMS_TOLERANCE,
-                           "fraction", "reference.ewald (issue 4: <= 1e-3)"),
+                           "fraction", "reference.ewald (target: rms <= 1e-3)"),
         checks.upper_bound(f"{label}: 99th percentile relative force error", p99,
                            PERIODIC_P99_TOLERANCE, "fraction",
-                           "reference.ewald (issue 4: <= 1e-2)"),
+                           "reference.ewald (target: 99th percentile <= 1e-2)"),
     ]
     for name, ladder, unit in (("n_mesh", m["mesh"], ""), ("r_s", m["split"], " H")):
         for value, errors in ladder.items():

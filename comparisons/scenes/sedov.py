@@ -59,7 +59,7 @@ PEAK_DENSITY_EXACT = (GAMMA + 1.0) / (GAMMA - 1.0)  # strong-shock jump
 # SWIFT minimal SPH's binned density peak (r/R and height) where no peer snapshot is kept:
 # 16^3 on spf's particles (reference/peers/README.md), 64^3 on SWIFT's own glass (issue 3).
 SWIFT_PEAK = {16: ({"radius": 0.907, "density": 1.56}, "SWIFT minimal, reference/peers/README.md"),
-              64: ({"radius": 0.964, "density": 2.81}, "SWIFT minimal on its own glass, issue 3")}
+              64: ({"radius": 0.964, "density": 2.81}, "SWIFT minimal on its own glass")}
 
 # Shock radius: SPH spreads the shock over ~2h and the density peak sits behind the front by
 # about one h; more than one pre-shock h means the blast runs at the wrong speed.

@@ -60,7 +60,7 @@ FEATURE_HALF_WIDTH = 0.05  # issue 3 / SPHENIX: +-0.05 around each wave
 # SWIFT minimal SPH at 128 on SWIFT's own glass (not spf's particles), L1 per particle in the
 # window at t = 0.2 (issue 3); the only peer value at this resolution.
 SWIFT_L1_128 = {"density": 0.0084, "velocity": 0.0229, "pressure": 0.0102}
-SWIFT_128_REFERENCE = "SWIFT minimal SPH at 128 on its own glass (issue 3)"
+SWIFT_128_REFERENCE = "SWIFT minimal SPH at 128 on its own glass (not spf's particles)"
 
 # Momentum: pair forces are antisymmetric bit for bit and the ICs are at rest, so |sum m v|
 # stays at round-off relative to sum m |v| (1e-16 per operation, ~1e5 accumulations).
@@ -358,7 +358,7 @@ def tier_checks(summaries):
             order = convergence_order((low, high), errors)
             rows.append(checks.lower_bound(
                 f"L1 {field} order {low}->{high}", order, MINIMUM_L1_ORDER, "order",
-                f"contact-limited L1 order ~1/2; SWIFT 0.47-0.65 (64->128, issue 3)"))
+                f"contact-limited L1 order ~1/2; SWIFT 0.47-0.65 (64->128, on its own glass)"))
     return rows
 
 

@@ -264,9 +264,9 @@ def tier_checks(summaries):
         if len(runs) < 2:
             continue
         viscous = float(runs[0][1].get("overrides", {}).get("alpha", Params.alpha)) > 0.0
-        expected, reason = ((VISCOUS_L1_ORDER, "issue 3 expects ~1 with alpha = 1")
+        expected, reason = ((VISCOUS_L1_ORDER, "first order expected with viscosity (alpha = 1)")
                             if viscous else
-                            (INVISCID_L1_ORDER, "issue 3 expects ~2 without viscosity"))
+                            (INVISCID_L1_ORDER, "second order expected without viscosity"))
         l1 = {n: measured_value(s, "L1 v_x / (c_s A)") for n, s in runs}
         amplitude = {n: measured_value(s, "fitted v_x amplitude error") for n, s in runs}
         phase = {n: measured_value(s, "fitted v_x phase error") for n, s in runs}
