@@ -110,10 +110,11 @@ def _run(args):
 
 
 def _print_checks(checks):
+    from .formatting import bound_text
+
     for c in checks:
         if c.judged:
-            _out(f"{c.status()}  {c.check}: {c.measured:.6g} "
-                 f"(expected {c.expected:.6g}, tolerance {c.tolerance:.6g} {c.units})")
+            _out(f"{c.status()}  {c.check}: {c.measured:.6g} ({bound_text(c)})")
         else:
             _out(f"INFO  {c.check}: {c.measured:.6g} {c.units}"
                  + (f" (+- {c.tolerance:.3g})" if c.tolerance == c.tolerance else ""))

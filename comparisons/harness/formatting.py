@@ -63,3 +63,16 @@ def anchor(*parts):
     while "--" in out:
         out = out.replace("--", "-")
     return out.strip("-") or "section"
+
+
+def bound_text(check):
+    """What a judged check was held to, in words, with the bound that applies to its kind (a
+    one-sided bound names no expected value): "<= 0.1 fraction", "1 +- 0.01 code"."""
+    units = f" {check.units}" if check.units else ""
+    if check.kind == "upper_bound":
+        return f"<= {check.tolerance:.6g}{units}"
+    if check.kind == "lower_bound":
+        return f">= {check.tolerance:.6g}{units}"
+    if check.kind == "relative":
+        return f"{check.expected:.6g}{units} +- {100 * check.tolerance:.3g} %"
+    return f"{check.expected:.6g} +- {check.tolerance:.6g}{units}"

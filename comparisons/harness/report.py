@@ -14,6 +14,7 @@ import html
 import io
 import math
 import os
+import re
 from pathlib import Path
 
 from . import cross_code
@@ -83,7 +84,21 @@ def _details(summary, body):
 
 
 def _figure(path, caption):
-    return f"![{caption}]({path})\n\n*{caption}*" if path else ""
+    if not path:
+        return ""
+    return f"![{caption or 'figure'}]({path})" + (f"\n\n*{caption}*" if caption else "")
+
+
+FOLD_ROWS = 25  # a table longer than this is folded (<details>): the page stays scannable
+
+
+def _folded(markdown_text, summary):
+    """``markdown_text`` as it is, or folded under ``summary`` when its tables hold more than
+    FOLD_ROWS rows."""
+    rows = sum(line.startswith("|") for line in markdown_text.splitlines()) - 2
+    if rows <= FOLD_ROWS:
+        return markdown_text
+    return _details(f"{summary} ({rows} rows)", markdown_text)
 
 
 def markdown(model):
@@ -118,16 +133,18 @@ def markdown(model):
             if c.figure:
                 out += [_figure(c.figure, c.caption), ""]
             if c.rows:
-                out += [_rows_table(c.rows), ""]
+                out += [_folded(_rows_table(c.rows), "the rows of this claim"), ""]
+    evidence = {_row_key(r) for c in claims for r in c.rows}
     alternative = [r for r in rows if r["check"].startswith(ALTERNATIVE_PREFIX)]
     if alternative:
         out += ['<a id="alternative-reading"></a>', "",
                 "## The alternative reading of the drag law (not counted in the verdicts)", "",
                 alternative_text(), "",
-                table(["case", "comparison", "spf", "paper", "combined error", "apart"],
-                      [[r["case"], r["check"].split(": ", 1)[-1],
-                        number(r["measured"]), number(r["expected"]), number(r["tolerance"]),
-                        _apart(r)] for r in alternative]), ""]
+                _folded(table(["case", "comparison", "spf", "paper", "combined error", "apart"],
+                              [[r["case"], r["check"].split(": ", 1)[-1],
+                                number(r["measured"]), number(r["expected"]),
+                                number(r["tolerance"]), _apart(r)] for r in alternative]),
+                        "every comparison of the alternative reading"), ""]
     for scene, text in model["discussions"].items():
         scene_rows = [r for r in rows if r["scene"] == scene and r not in alternative]
         out += [f'<a id="{anchor("scene", scene)}"></a>', "", f"## {scene}", ""]
@@ -140,10 +157,16 @@ def markdown(model):
                 out += [_figure(entry["figure"], f"{scene}: the tier's figure across its "
                                                  "cases"), ""]
         for markdown_text in model["tables"].get(scene, []):
-            out += [markdown_text.strip(), ""]
+            out += [_folded(markdown_text.strip(), f"{scene}: a table across the cases"), ""]
         scene_judged = [r for r in scene_rows if r["kind"] != "info"]
+        # a row already under its claim's evidence is not listed again: each row once
+        elsewhere = [r for r in scene_judged if _row_key(r) in evidence]
+        scene_judged = [r for r in scene_judged if _row_key(r) not in evidence]
+        if elsewhere:
+            out += [f"{len(elsewhere)} of this scene's judged rows stand under their claims' "
+                    "evidence above" + ("; the others:" if scene_judged else "."), ""]
         if scene_judged:
-            out += [_rows_table(scene_judged), ""]
+            out += [_folded(_rows_table(scene_judged), f"{scene}: judged rows"), ""]
         scene_info = [r for r in scene_rows if r["kind"] == "info"]
         if scene_info:
             out += [_details(f"{scene}: {len(scene_info)} measured values (info rows)",
@@ -160,6 +183,10 @@ def markdown(model):
     out += [f"Every row ({len(rows)}), one a line with its reference: [results.csv]"
             "(results.csv).", ""]
     return "\n".join(out) + "\n"
+
+
+def _row_key(row):
+    return (row["scene"], row["case"], row["check"])
 
 
 def alternative_text():
@@ -184,17 +211,37 @@ def _apart(row):
 
 
 CSS = ("body{font-family:system-ui,sans-serif;max-width:1250px;margin:auto;padding:0 1em;"
-       "line-height:1.45}table{border-collapse:collapse;font-size:13px;margin:0.5em 0}"
+       "line-height:1.45}table{border-collapse:collapse;font-size:13px;margin:0.5em 0;"
+       "display:block;max-width:100%;overflow-x:auto}"
        "td,th{border:1px solid #ccc;padding:3px 6px;vertical-align:top}th{background:#f3f3f3}"
        "td strong{color:#a00}img{max-width:100%;border:1px solid #ddd}"
        "details{margin:0.6em 0}summary{cursor:pointer;font-weight:600}"
        "em{color:#444}code{background:#f5f5f5;padding:0 2px}")
 
 
+# The report's own HTML (anchors and folds); any other "<...>" in the text is text, e.g. the
+# mean in "L1 (rho - <rho>) / (rho0 A)", and is escaped rather than parsed as a tag.
+OWN_TAG = re.compile(r"</?(a|details|summary)(\s[^<>]*)?>")
+ANY_TAG = re.compile(r"</?[A-Za-z][^<>]*>")
+
+
+def _own_html(content):
+    return all(OWN_TAG.fullmatch(tag) for tag in ANY_TAG.findall(content))
+
+
 def renderer():
+    """markdown-it with the report's own tags passed through and any other HTML escaped."""
     from markdown_it import MarkdownIt
 
-    return MarkdownIt("commonmark", {"html": True}).enable("table")
+    md = MarkdownIt("commonmark", {"html": True}).enable("table")
+
+    def raw_html(self, tokens, index, options, env):
+        content = tokens[index].content
+        return content if _own_html(content) else html.escape(content, quote=False)
+
+    md.add_render_rule("html_inline", raw_html)
+    md.add_render_rule("html_block", raw_html)
+    return md
 
 
 def render_html(markdown_text, folder, title, link_only=()):
