@@ -15,12 +15,28 @@ spec.loader.exec_module(update_readme)
 def test_the_readme_holds_a_block_for_each_committed_tier_report():
     readme = (ROOT / "README.md").read_text()
     tiers = {m.group("tier") for m in update_readme.BLOCK.finditer(readme)}
-    assert {"quick", "full"} <= tiers
+    committed = {p.parent.name for p in (ROOT / "reports").glob("*/summary.json")}
+    assert {"quick", "full"} <= tiers and committed <= tiers
 
 
-def test_the_readme_blocks_match_the_committed_reports():
-    readme = (ROOT / "README.md").read_text()
-    assert update_readme.updated(readme) == readme, "run python tools/update_readme.py"
+@pytest.mark.parametrize("name", update_readme.FILES)
+def test_the_readme_blocks_match_the_committed_reports(name):
+    text = (ROOT / name).read_text()
+    assert update_readme.updated(text) == text, "run python tools/update_readme.py"
+
+
+def test_a_headline_block_leaves_the_claims_table_out(tmp_path):
+    summary = {"headline": "3 of 4 checks passed", "provenance": ["runs: 2"],
+               "claims": [{"title": "Sod", "reference": "SWIFT", "measured": "0.02",
+                           "verdict": "FAIL"}]}
+    (tmp_path / "full").mkdir()
+    (tmp_path / "full" / "summary.json").write_text(json.dumps(summary))
+    style = update_readme.HEADLINE_ONLY
+    text = (update_readme.MARKER.format(tier="full", style=style, edge="begin") + "\n"
+            + update_readme.MARKER.format(tier="full", style=style, edge="end"))
+    new = update_readme.updated(text, tmp_path)
+    assert "**3 of 4 checks passed**" in new and "| Sod |" not in new
+    assert update_readme.BLOCK.fullmatch(new)
 
 
 def test_a_changed_report_changes_the_block(tmp_path):
@@ -29,8 +45,8 @@ def test_a_changed_report_changes_the_block(tmp_path):
                            "verdict": "FAIL"}]}
     (tmp_path / "quick").mkdir()
     (tmp_path / "quick" / "summary.json").write_text(json.dumps(summary))
-    begin = update_readme.MARKER.format(tier="quick", edge="begin")
-    end = update_readme.MARKER.format(tier="quick", edge="end")
+    begin = update_readme.MARKER.format(tier="quick", style="", edge="begin")
+    end = update_readme.MARKER.format(tier="quick", style="", edge="end")
     readme = f"intro\n{begin}\nold text\n{end}\nrest\n"
     new = update_readme.updated(readme, tmp_path)
     assert "old text" not in new and "**3 of 4 checks passed**" in new
@@ -84,8 +100,8 @@ def test_a_stale_report_opens_its_readme_block_saying_so(tmp_path):
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "summary.json").write_text(json.dumps(summary))
     _store_run(tmp_path / "full", "sod", "res32", current_hash("sod"))
-    begin = update_readme.MARKER.format(tier="full", edge="begin")
-    end = update_readme.MARKER.format(tier="full", edge="end")
+    begin = update_readme.MARKER.format(tier="full", style="", edge="begin")
+    end = update_readme.MARKER.format(tier="full", style="", edge="end")
     fresh = update_readme.updated(f"{begin}\n{end}\n", tmp_path)
     assert "STALE" not in fresh
     _store_run(tmp_path / "full", "sod", "res64", "0" * 16)
