@@ -358,9 +358,17 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
     ok = passed == len(judged) and not missing
     message = (f"{passed} of {len(judged)} checks passed"
                + (f"; {len(missing)} cases not run" if missing else ""))
-    committed = Path(compare_with) / tier if compare_with is not None else None
-    if committed is None or not (committed / "results.csv").exists() or (
-            committed.resolve() == out.resolve()):
+    committed = None
+    if compare_with is not None:  # reports/TIER, else the committed report of these tiers
+        committed = Path(compare_with) / tier  # as --stored-only finds it (reports/full)
+        if not (committed / "results.csv").exists():
+            try:
+                committed = committed_source(tier, sorted({c.scene.NAME for c in planned}),
+                                             compare_with)
+            except StoredRunError:
+                committed = None
+    if committed is not None and (not (committed / "results.csv").exists()
+                                  or committed.resolve() == out.resolve()):
         committed = None
     return Outcome(ALL_PASSED if ok else SOME_FAILED, out, len(judged), passed, message,
                    model["runs"],
@@ -383,7 +391,8 @@ def stale_line(planned, kept):
             code = _read_json(c.run_dir / "params.json").get("code", {})
             runs.append(StoredRun(c.scene.NAME, c.name, code.get("code_hash") or "",
                                   code.get("revision") or code.get("git_revision") or ""))
-    return line(stale(runs), len(planned), kept)
+    stored = [c for c in planned if c.summary is not None or c.status.startswith("code differs")]
+    return line(stale(runs), len(stored), kept)
 
 
 def _remove_new(out, existed, before):
