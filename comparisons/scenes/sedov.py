@@ -59,8 +59,8 @@ DENSITY = 1.0
 PRESSURE = 1e-6
 ENERGY = 1.0
 CENTRE = (0.5, 0.5, 0.5)
-BIN_WIDTH = 0.01  # issue 3: SWIFT's peer values use radial bins 0.01 wide
-SHELL = (0.2, 1.2)  # issue 3: L1 over 0.2 < r/R < 1.2
+BIN_WIDTH = 0.01  # radial bins 0.01 wide, as the SWIFT peer values were measured
+SHELL = (0.2, 1.2)  # the L1 shell 0.2 < r/R < 1.2: the blast's structure, short of the periodic images
 PEAK_DENSITY_EXACT = (GAMMA + 1.0) / (GAMMA - 1.0)  # strong-shock jump
 
 # Shock radius: SPH spreads the shock over ~2h and the density peak sits behind the front by

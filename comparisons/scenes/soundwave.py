@@ -94,7 +94,7 @@ class Params(HydroOptions):
     initial: str = parameter("fcc", "unperturbed particles: a face-centred cubic lattice, a "
                              "simple cubic lattice (unstable: a negative control) or a tiled "
                              "glass", choices=INITIALS)
-    # issue 3; below 1 so that the density rho0 (1 + A sin kx) stays positive
+    # linear: A^2 terms 1e-8; below 1 so that the density rho0 (1 + A sin kx) stays positive
     amplitude: float = parameter(1e-4, "density amplitude delta rho / rho", above=0.0, below=1.0)
     transverse_particles: int = parameter(8, "particles (lattice planes) across y and z; even "
                                           "on the fcc lattice (whole cells); for a glass the "
