@@ -19,10 +19,11 @@ import math
 
 import numpy as np
 
-# Quadrature points per kernel support (2h) of the convolutions: the M4 kernel is a piecewise
-# cubic, so 400 trapezoid points leave an error ~(1/400)^2 = 6e-6 of a jump, far below the
+# Quadrature points per kernel support (2h) of the convolutions (trapezoid): a smooth profile is
+# integrated to ~(1/2000)^2 of its scale; a discontinuity of the profile (Sod's contact and
+# shock) costs at most half a panel, 2h/4000 x W_x(0) = 3.5e-4 of the jump: far below the
 # percent-level SPH errors the smoothed solution is compared with (tested against closed forms).
-POINTS_PER_SUPPORT = 400
+POINTS_PER_SUPPORT = 2000
 
 
 def m4(q):
@@ -54,17 +55,20 @@ def projected_kernel(x, h):
 
 
 def smoothed_slab(profile, x, h):
-    """rho_s(x) = int rho(x') W_x(x - x', h) dx' of a profile ``profile(x') -> values``, at the
-    points x, with one h (a scalar) or one per point."""
+    """rho_s(x) = int rho(x') W_x(x - x', h) dx' of a profile ``profile(x') -> values`` at the
+    points x, for one h: the profile sampled once on a uniform grid of POINTS_PER_SUPPORT points
+    per 2h, convolved with the kernel's trapezoid weights, and read at x by linear interpolation
+    (an error ~(1/2000)^2 of the profile's scale between grid points)."""
     x = np.atleast_1d(np.asarray(x, dtype=float))
-    h = np.broadcast_to(np.asarray(h, dtype=float), x.shape)
-    offsets = np.linspace(-1.0, 1.0, 2 * POINTS_PER_SUPPORT + 1)  # in units of 2h
-    out = np.empty_like(x)
-    for k in range(len(x)):
-        s = 2.0 * h[k] * offsets
-        weight = projected_kernel(s, h[k])
-        out[k] = np.trapezoid(weight * profile(x[k] - s), s)
-    return out
+    step = 2.0 * h / POINTS_PER_SUPPORT
+    offsets = step * np.arange(-POINTS_PER_SUPPORT, POINTS_PER_SUPPORT + 1)
+    weight = projected_kernel(offsets, h) * step
+    weight[[0, -1]] *= 0.5  # trapezoid ends (where the kernel vanishes anyway)
+    count = int(np.ceil((x.max() - x.min()) / step)) + 1
+    grid = x.min() + step * np.arange(count)
+    padded = x.min() + step * np.arange(-POINTS_PER_SUPPORT, count + POINTS_PER_SUPPORT)
+    smoothed = np.convolve(profile(padded), weight[::-1], mode="valid")
+    return np.interp(x, grid, smoothed)
 
 
 def smoothed_sphere(profile, r, h):

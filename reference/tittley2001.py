@@ -114,6 +114,27 @@ TABLE_2 = (
 # 0.19 against 0.17, and Mach 1/3 is 0.26 +- 0.01 against 0.34. The tests record this.
 
 
+TABLE_COLUMNS = ("r_eff_mpc", "r_eff_over_h_clump", "r_eff_over_h_hot", "r_eff_over_h_ij")
+
+
+def table_reproducibility(column: str) -> float:
+    """The paper's own reproducibility of a Table column, relative (1 sigma of one value): the
+    x1 rows of Tables 1 and 2 describe one configuration (n_hot and rho_hot both x1) at each of
+    the three Mach numbers, so their differences measure how far the paper's own values scatter:
+    sigma = rms_k[(a_k - b_k)/mean_k] / sqrt(2) over the three pairs (a difference of two values
+    has twice one value's variance)."""
+    if column not in TABLE_COLUMNS:
+        raise ValueError(f"unknown Table column {column!r}; valid: {', '.join(TABLE_COLUMNS)}")
+    differences = []
+    for first in TABLE_1:
+        if first.factor != 1:
+            continue
+        second = table_row(2, first.mach_label, 1)
+        a, b = getattr(first, column)[0], getattr(second, column)[0]
+        differences.append((a - b) / (0.5 * (a + b)))
+    return float((sum(d * d for d in differences) / len(differences)) ** 0.5 / 2 ** 0.5)
+
+
 def table_row(table: int, mach_label: str, factor: int) -> TableRow:
     """The row of Table ``table`` (1 or 2) for Mach ``mach_label`` ("1/3", "1", "2")."""
     rows = {1: TABLE_1, 2: TABLE_2}[table]

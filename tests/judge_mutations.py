@@ -7,7 +7,12 @@ unchanged. A judge that passes a run made under a mutation cannot see that fault
 
 - ``density_normalisation``: the density sum 5 % low, as if W were divided by 1.05 pi h^3
   instead of pi h^3 (the pressure, P = (gamma - 1) rho u, follows it);
-- ``viscosity_beta``: the viscosity's beta halved (Monaghan 1992 eq. 4.2, beta mu^2 term).
+- ``pressure_force``: the pressure in the momentum and energy equations 5 % high, as if the
+  equation of state's gamma - 1 were 5 % large in the forces only (sound 2.5 % fast).
+
+Not a fault, so not here: the viscosity's beta halved (1 for 2) moves Sod's L1 at 32 by 1-3 %,
+within the seed scatter, and its fronts by < 0.003: beta = 1 is a legitimate Monaghan viscosity,
+which the judge rightly passes (docs/judge.md).
 """
 
 import contextlib
@@ -18,7 +23,7 @@ import spf.hydro_active
 import spf.terms
 
 DENSITY_FACTOR = 1.0 / 1.05  # W / (1.05 pi h^3)
-BETA_FACTOR = 0.5
+PRESSURE_FACTOR = 1.05
 
 CALLERS = (spf.terms, spf.hydro_active)  # the modules whose step code calls the formulas
 
@@ -38,13 +43,13 @@ def _wrapped_hydro_forces(original):
 
     def hydro_forces(*args, **kwargs):
         bound = signature.bind(*args, **kwargs)
-        bound.arguments["beta"] = BETA_FACTOR * float(bound.arguments["beta"])
+        bound.arguments["pressure"] = PRESSURE_FACTOR * bound.arguments["pressure"]
         return original(*bound.args, **bound.kwargs)
     return hydro_forces
 
 
 MUTATIONS = {"density_normalisation": ("density_sum", _wrapped_density_sum),
-             "viscosity_beta": ("hydro_forces", _wrapped_hydro_forces)}
+             "pressure_force": ("hydro_forces", _wrapped_hydro_forces)}
 
 
 @contextlib.contextmanager

@@ -88,6 +88,20 @@ def test_a_density_normalisation_five_percent_low_fails_the_sod_judge(tmp_path):
     assert "L1 density: peer configuration against SWIFT minimal" in failed
 
 
+def test_a_pressure_force_five_percent_high_fails_the_sound_wave_judge(tmp_path):
+    """Negative control: the pressure in the forces 5 % high makes sound 2.5 % fast, a phase
+    error of ~0.16 rad after one period: the fcc sound wave's phase check fails it."""
+    with mutated("pressure_force"):
+        outcome = verify_module.verify("quick", ["soundwave"], tmp_path / "r",
+                                       log=lambda *a: None)
+    assert outcome.status == verify_module.SOME_FAILED
+    import pandas as pd
+
+    table = pd.read_csv(tmp_path / "r" / "results.csv")
+    failed = table[(table["passed"] == False) & (table["role"] != "control")]  # noqa: E712
+    assert "fitted v_x phase error" in set(failed["check"])
+
+
 def _row(check, passed, role="physics", case="c", kind="upper_bound"):
     return {"scene": "s", "case": case, "check": check, "kind": kind, "role": role,
             "passed": passed}

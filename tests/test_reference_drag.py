@@ -564,3 +564,18 @@ def test_set6_drag_expected_at_mach_third_picks_the_medium():
         force = drag.drag_force(ratio * h_ij, v, paper.HOT_DENSITY.value, temperature,
                                 particle_diameter=drag.A0_ALTERNATIVE)
         assert abs(force / expected - 1.0) < SET6_CHOICE_RELATIVE
+
+
+def test_table_reproducibility_is_the_x1_rows_scatter():
+    """Tables 1 and 2 share their x1 configuration: R_eff 0.26/0.34, 0.19/0.17, 0.14/0.14 Mpc
+    at Mach 1/3, 1, 2; relative differences -0.2667, +0.1111, 0; rms 0.1668, / sqrt 2 = 0.1179
+    (by hand). A column that does not exist is refused."""
+    from reference import tittley2001 as paper
+
+    assert paper.table_reproducibility("r_eff_mpc") == pytest.approx(0.11794, abs=1e-5)
+    # R_eff/h_ij: 3.8/4.9, 2.8/2.5, 2.0/2.1
+    d = [(3.8 - 4.9) / 4.35, (2.8 - 2.5) / 2.65, (2.0 - 2.1) / 2.05]
+    expected = (sum(x * x for x in d) / 3) ** 0.5 / 2 ** 0.5
+    assert paper.table_reproducibility("r_eff_over_h_ij") == pytest.approx(expected, rel=1e-12)
+    with pytest.raises(ValueError, match="unknown Table column"):
+        paper.table_reproducibility("mach")

@@ -42,7 +42,11 @@ def test_pass_counts_agree_row_for_row(small_report):
     assert (summary["checks"], summary["passed"]) == (len(judged), passed)
     assert (outcome.judged, outcome.passed) == (len(judged), passed)
     headline = (out / "report.md").read_text().split("\n")[2]
-    assert f"{passed} of {len(judged)} checks pass" in headline
+    physics = judged[judged["role"] == "physics"]
+    assert (f"{int((physics['passed'] == 'True').sum())} of {len(physics)} physics checks"
+            in headline)
+    assert summary["counts"]["physics"] == {"checks": len(physics),
+                                            "passed": int((physics["passed"] == "True").sum())}
     assert outcome.status == (ALL_PASSED if passed == len(judged) else SOME_FAILED)
 
 

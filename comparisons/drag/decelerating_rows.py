@@ -23,6 +23,11 @@ READINGS = (("R_eff", drag_law.A0_PRINTED, ""),
             (ALTERNATIVE + "R_eff", drag_law.A0_ALTERNATIVE, ALTERNATIVE))
 TABLE_COLUMNS = (("R_eff [Mpc]", None), ("R_eff / h_clump", "h_clump"),
                  ("R_eff / h_hot", "h_hot"), ("R_eff / h_ij", "h_ij"))
+# The paper's own reproducibility of each column (reference.tittley2001.table_reproducibility):
+# the x1 rows of its two tables, one configuration, differ by up to 29 %.
+PAPER_SCATTER = {name: paper.table_reproducibility("r_eff_mpc" if h is None
+                                                   else f"r_eff_over_{h}")
+                 for name, h in TABLE_COLUMNS}
 
 
 def paper_models(models, params_class, axes):
@@ -63,7 +68,9 @@ def mean_radius(model, check, scatter):
 def table_mean_rows(models):
     """Tables 1 and 2 for every model, judged here and only here (a run's own Table rows are
     info): the mean over its realisations, with the pooled realisation scatter in our error
-    (over sqrt(n)); a model run once carries the pooled scatter of one run."""
+    (over sqrt(n)); a model run once carries the pooled scatter of one run. The combined error
+    adds the paper's printed error, ours, and the paper's own reproducibility (PAPER_SCATTER)
+    in quadrature."""
     rows = []
     for check, _, prefix in READINGS:
         scatter, _ = radius_scatter(models, check)
@@ -81,13 +88,16 @@ def table_mean_rows(models):
                     note = f"; {row.r_eff_error_note}" if h is None else ""
                     full = (f"{name} vs Table {row.table}, Mach {row.mach_label}, "
                             f"x{row.factor}")
-                    tolerance = float(np.hypot(error, r_err / scale))
+                    tolerance = float(np.sqrt(error ** 2 + (r_err / scale) ** 2
+                                              + (PAPER_SCATTER[name] * value) ** 2))
                     if prefix:
                         rows.append(alternative(full, r_eff / scale, value, tolerance, "",
                                                 where + note))
                     else:
                         rows.append(checks.absolute(full, r_eff / scale, value, tolerance, "",
-                                                    where + "; printed a0; combined error"
+                                                    where + "; printed a0; combined error "
+                                                    "(the paper's, ours, and the paper's own "
+                                                    f"reproducibility {PAPER_SCATTER[name]:.0%})"
                                                     + note))
     return rows
 

@@ -74,14 +74,15 @@ MOMENTUM_ROUND_OFF = 1e-12
 # Octant spread of the radial momentum: the energy goes into ~N_SPH/8 particles per octant of
 # a glass; a spread beyond 10 % means a directional force error, not deposition noise.
 OCTANT_SPREAD_TOLERANCE = 0.1
+# The density L1's relative seed scatter at 32^3 (spf's hydra defaults, glass seeds 0-2: 0.4141,
+# 0.4015, 0.4087; the peer configuration's is smaller, 0.65 %; docs/judge.md).
+SEED_SCATTER_32 = 0.016
 # The density L1 against its smoothing floor: SPH at h cannot beat the exact solution smoothed
-# at h, and a correct code stays within a fixed factor of it at every resolution. The factor: the
-# largest of the positive controls (SWIFT minimal and SPHENIX on spf's particles), widened by
-# twice the L1's seed scatter (docs/judge.md).
-FLOOR_RATIO_CEILING = 1.45
-# The density L1's relative seed scatter at 32^3 over glass seeds 0, 1, 2 (spf's hydra defaults
-# and the peer configuration, the larger; docs/judge.md).
-SEED_SCATTER_32 = 0.02
+# at h, and a correct code stays within a fixed factor of it at every resolution. The factor:
+# the larger of the positive controls' at 32^3 (SWIFT minimal 1.121, SPHENIX 1.163, on spf's
+# particles), widened by twice the seed scatter.
+FLOOR_RATIO_OF_CONTROLS = 1.163
+FLOOR_RATIO_CEILING = FLOOR_RATIO_OF_CONTROLS * (1.0 + 2.0 * SEED_SCATTER_32)
 # Same-equations equivalence (layer c): spf's peer configuration and SWIFT minimal on the same
 # particles have density L1 within twice its seed scatter.
 EQUIVALENCE_MARGIN = 2.0 * SEED_SCATTER_32
@@ -466,7 +467,7 @@ def claims(summaries, rows):
         out.append(from_rows(
             VERIFICATION, "Sedov: density L1 within a fixed factor of its smoothing floor at "
             "every resolution", floor, NAME,
-            reference=f"<= {FLOOR_RATIO_CEILING:g} x the L1 of the kernel-smoothed exact "
+            reference=f"<= {FLOOR_RATIO_CEILING:.3g} x the L1 of the kernel-smoothed exact "
                       "solution (the positive controls SWIFT minimal and SPHENIX, widened)",
             measured=", ".join(f"{r['case']}: {r['measured']:.3f}" for r in floor)))
     radius = select(rows, check="shock radius r_peak/R")
