@@ -442,6 +442,31 @@ class _PipeSafe:
         return getattr(self._stream, name)
 
 
+def _classify(error, InputError, NumericalBreakdown):
+    """(exit code, one-line message) of an error that ended a command."""
+    from . import interrupts
+
+    # first: anything raised because of Ctrl-C (a KeyboardInterrupt inside numba's dispatch
+    # surfaces as SystemError) is an interrupt, whatever its type
+    if interrupts.is_interrupt(error):
+        return interrupts.EXIT_INTERRUPTED, interrupts.MESSAGE
+    if isinstance(error, InputError):
+        return EXIT_USAGE, None
+    if isinstance(error, NumericalBreakdown):
+        return EXIT_NUMERICS, f"spf: stopped, the numerics broke down: {_first_line(error)}"
+    if isinstance(error, MemoryError):
+        return EXIT_USAGE, ("spf: error: out of memory; use fewer particles (see the estimate "
+                            "in run.log)")
+    if isinstance(error, OSError):
+        where = f": {error.filename}" if error.filename else ""
+        return EXIT_USAGE, f"spf: error: {error.strerror or _first_line(error)}{where}"
+    if not isinstance(error, Exception):  # GeneratorExit and the like: not ours to swallow
+        raise error
+    # a bug: say so in one line; --debug gives the traceback
+    return EXIT_INTERNAL, (f"spf: internal error: {type(error).__name__}: {_first_line(error)} "
+                           "(a bug in spf; rerun with --debug for the traceback)")
+
+
 def _first_line(error):
     text = str(error).strip()
     return text.splitlines()[0] if text else type(error).__name__
@@ -460,10 +485,32 @@ def _comparison_options(p, unit):
 
 
 def main(argv=None):
-    from spf.errors import InputError, NumericalBreakdown
+    """Run the command line; returns the exit code. Called with no argv, as the program
+    (the ``spf`` script, ``python -m comparisons.harness.cli``), it also owns the process's
+    Ctrl-C (harness/interrupts.py) and leaves an interrupted command at once with exit 130;
+    called with argv (tests, in-process) it returns 130."""
+    from . import interrupts
 
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    program = argv is None
+    if program:
+        interrupts.install()
+    code = _main(argv)
+    if program and code == interrupts.EXIT_INTERRUPTED:
+        interrupts.exit_now(code)
+    return code
+
+
+def _main(argv):
+    from . import interrupts
+
+    try:
+        from spf.errors import InputError, NumericalBreakdown
+
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        print(interrupts.MESSAGE, file=sys.stderr)
+        return interrupts.EXIT_INTERRUPTED
     debug = getattr(args, "debug", False)
     stdout = sys.stdout
     sys.stdout = _PipeSafe(stdout)
@@ -477,23 +524,13 @@ def main(argv=None):
 
     try:
         return args.func(args)
-    except InputError as error:
-        return fail(EXIT_USAGE, [f"spf: error: {line}" for line in error.problems])
-    except NumericalBreakdown as error:
-        return fail(EXIT_NUMERICS, [f"spf: stopped, the numerics broke down: "
-                                    f"{_first_line(error)}"])
-    except MemoryError:
-        return fail(EXIT_USAGE, ["spf: error: out of memory; use fewer particles (see the "
-                                 "estimate in run.log)"])
-    except OSError as error:
-        where = f": {error.filename}" if error.filename else ""
-        return fail(EXIT_USAGE, [f"spf: error: {error.strerror or _first_line(error)}{where}"])
-    except KeyboardInterrupt:
-        return fail(130, ["spf: interrupted"])
-    except Exception as error:  # a bug: say so in one line; --debug gives the traceback
-        return fail(EXIT_INTERNAL, [f"spf: internal error: {type(error).__name__}: "
-                                    f"{_first_line(error)} (a bug in spf; rerun with --debug "
-                                    "for the traceback)"])
+    except SystemExit:
+        raise
+    except BaseException as error:
+        code, line = _classify(error, InputError, NumericalBreakdown)
+        if code == EXIT_USAGE and isinstance(error, InputError):
+            return fail(code, [f"spf: error: {problem}" for problem in error.problems])
+        return fail(code, [line])
     finally:
         try:
             sys.stdout.flush()

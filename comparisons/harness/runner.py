@@ -37,6 +37,7 @@ from ..common import parameters
 from ..common.engine_options import step_options
 from ..common.jsonio import write_json
 from .provenance import provenance
+from . import interrupts
 from . import progress as progress_module
 from .outputs import RunFolder, move_into, output_path_problem
 from .restart import restart_options
@@ -209,6 +210,9 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots, restart)
     with RunFolder(out, {"scene": scene.NAME, "case": case}, existing) as folder:
         progress_module.push_log(folder.log)
+        # an immediate exit on Ctrl-C (harness/interrupts.py) still says so in run.log
+        forget = interrupts.at_hard_exit(lambda: folder.log(f"{label}: run stopped: "
+                                                            "interrupted (Ctrl-C)"))
         try:
             return _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots,
                         restart)
@@ -217,6 +221,7 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
             folder.log(f"{label}: run {kind}: {type(error).__name__}: {error}")
             raise
         finally:
+            forget()
             progress_module.pop_log(folder.log)
 
 

@@ -242,7 +242,10 @@ def execute(pending, jobs=1, executor="local", scheduler=None, log=print):
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=context) as pool:
+    from .interrupts import quiet_worker  # Ctrl-C: the parent stops them (one line, no traces)
+
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=context,
+                             initializer=quiet_worker) as pool:
         futures = {pool.submit(_run_case, c.scene.NAME, c.name, c.overrides, c.run_dir, 1): c
                    for c in pending}
         for future in as_completed(futures):

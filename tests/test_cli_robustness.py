@@ -1,0 +1,180 @@
+"""Issue 23's command-line rows: Ctrl-C is always exit 130 and one line; no command destroys a
+run it did not make; the cost estimate follows the step controls; exit 2 leaves nothing behind.
+
+The interrupt rows start the CLI as a subprocess (it owns its SIGINT only as the program) and
+send SIGINT at points found by watching the output folder, not by the clock alone, so that the
+point is reached on a loaded machine too.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from comparisons.harness import interrupts
+from comparisons.harness.cli import main
+
+from test_cli_contract import TINY_GLASS, assert_empty, assert_one_line_errors, run_cli
+
+REPOSITORY = Path(__file__).resolve().parents[1]
+SOD_32 = ["run", "sod", "--set", "resolution=32"]
+# Long enough for any point to be reached on a loaded 2-core machine; the rows stop far sooner.
+WAIT_S = 120.0
+
+
+@pytest.fixture(autouse=True)
+def isolated(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("SPF_CACHE_DIR", os.environ.get("SPF_CACHE_DIR")
+                       or str(tmp_path / "cache"))
+
+
+def _start(argv, out, env=None):
+    return subprocess.Popen([sys.executable, "-m", "comparisons.harness.cli", *argv,
+                             "--out", str(out)], cwd=REPOSITORY, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=env)
+
+
+def _wait_for(condition, process):
+    deadline = time.monotonic() + WAIT_S
+    while not condition():
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < deadline, "the point to interrupt at was never reached"
+        time.sleep(0.02)
+
+
+def _interrupt(process):
+    process.send_signal(signal.SIGINT)
+    try:
+        _, err = process.communicate(timeout=WAIT_S)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        raise
+    lines = [line for line in err.splitlines() if line.strip() and not line.startswith("[spf]")]
+    assert (process.returncode, lines) == (130, [interrupts.MESSAGE]), err
+
+
+def _imports_started(process):
+    """spf's code runs (and holds SIGINT): numpy, which only spf's imports bring in, is mapped.
+    Before that, the interpreter is still starting (its site imports took > 0.8 s on the loaded
+    machine) and Ctrl-C is Python's own."""
+    try:
+        return "_multiarray_umath" in Path(f"/proc/{process.pid}/maps").read_text()
+    except OSError:
+        return False
+
+
+# points of a run: (name, the condition on the process and its output folder, then a delay)
+POINTS = {
+    "imports": (lambda process, out: _imports_started(process), 0.0),  # numba, scipy to come
+    # the folder is claimed: the glass, the initial conditions and the kernels load next
+    "loading": (lambda process, out: (out / "run.log").exists(), 0.0),
+    "loading+0.5s": (lambda process, out: (out / "run.log").exists(), 0.5),
+    "first steps": (lambda process, out: (out / "snapshot_0000.hdf5").exists(), 0.0),
+    "mid-run": (lambda process, out: (out / "snapshot_0000.hdf5").exists(), 1.5),
+}
+
+
+@pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("point", POINTS)
+def test_an_interrupt_at_any_point_of_a_run_exits_130_in_one_line(tmp_path, point):
+    condition, delay = POINTS[point]
+    out = tmp_path / "o"
+    process = _start(SOD_32, out)
+    _wait_for(lambda: condition(process, out), process)
+    time.sleep(delay)
+    _interrupt(process)
+    assert not list(out.glob(".figure-*")) and not list(out.glob("*.tmp"))
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/maps").exists(), reason="needs Linux's /proc")
+@pytest.mark.parametrize("delay", [0.3, 0.8, 1.4, 2.0, 2.4, 2.8, 3.2, 4.0])
+def test_an_interrupt_by_the_clock_exits_130_in_one_line(tmp_path, delay):
+    """The issue's timings (SIGINT 2 s in ended in a segmentation fault), on a bigger run,
+    counted from when spf's code starts."""
+    process = _start(["run", "sod", "--set", "resolution=64"], tmp_path / "o")
+    _wait_for(lambda: _imports_started(process), process)
+    time.sleep(delay)
+    _interrupt(process)
+
+
+@pytest.mark.slow
+def test_an_interrupt_of_a_compare_exits_130_in_one_line(tmp_path):
+    out = tmp_path / "c"
+    process = _start(["compare", "--scene", "sod", "--set", "resolution=32",
+                      "--vary", "n_sph=40,52"], out)
+    _wait_for(lambda: any(out.glob("*/params.json")), process)  # a point runs
+    time.sleep(1.0)
+    _interrupt(process)
+
+
+def test_a_run_interrupted_while_unwinding_safely_logs_that_it_stopped(tmp_path):
+    out = tmp_path / "o"
+    process = _start(SOD_32, out)
+    _wait_for(lambda: (out / "snapshot_0000.hdf5").exists(), process)
+    time.sleep(1.0)
+    _interrupt(process)
+    assert "run stopped" in (out / "run.log").read_text()
+
+
+def test_an_interrupt_raised_inside_numba_dispatch_is_an_interrupt(monkeypatch, capsys):
+    """numba turns a KeyboardInterrupt in its dispatcher into SystemError(... returned a
+    result with an exception set), its __context__ the KeyboardInterrupt: exit 130, not 4."""
+    from comparisons.harness import runner
+
+    def dispatch(*args, **kwargs):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise SystemError("CPUDispatcher(<function _symmetric_completion>) returned a "
+                              "result with an exception set")
+
+    monkeypatch.setattr(runner, "run_scene", dispatch)
+    code, _, err = run_cli(TINY_GLASS, capsys)
+    assert (code, err.splitlines()) == (130, [interrupts.MESSAGE])
+
+
+def test_a_plain_internal_error_stays_exit_4(monkeypatch, capsys):
+    from comparisons.harness import runner
+
+    def broken(*args, **kwargs):
+        raise SystemError("a real bug")
+
+    monkeypatch.setattr(runner, "run_scene", broken)
+    code, _, err = run_cli(TINY_GLASS, capsys)
+    assert code == 4 and "internal error: SystemError: a real bug" in err
+
+
+def test_unwinding_is_unsafe_in_a_finalizer_in_numba_or_beside_a_busy_thread():
+    import sys as sys_module
+
+    here = sys_module._getframe()
+    assert interrupts.unwinding_is_safe(here)
+
+    class Finalized:
+        def __del__(self):
+            seen.append(interrupts.unwinding_is_safe(sys_module._getframe()))
+
+    seen = []
+    Finalized()
+    assert seen == [False]
+    code = compile("frame = sys_module._getframe()", "/x/numba/core/dispatcher.py", "exec")
+    scope = {"sys_module": sys_module}
+    exec(code, scope)
+    assert not interrupts.unwinding_is_safe(scope["frame"])
+    release = threading.Event()
+    worker = threading.Thread(target=release.wait, daemon=True)
+    worker.start()
+    try:
+        assert not interrupts.unwinding_is_safe(here)
+    finally:
+        release.set()
+        worker.join()
+    assert interrupts.unwinding_is_safe(here)
