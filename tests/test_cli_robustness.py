@@ -178,3 +178,87 @@ def test_unwinding_is_unsafe_in_a_finalizer_in_numba_or_beside_a_busy_thread():
         release.set()
         worker.join()
     assert interrupts.unwinding_is_safe(here)
+
+
+# --- exit 2: usage errors, and nothing left in --out ----------------------------------------
+
+EMPTY_OUT_ROWS = [
+    TINY_GLASS + ["--out", ""],
+    ["score", "snapshot.hdf5", "--scene", "sod", "--out", ""],
+    ["compare", "--scene", "glass", "--vary", "seed=0,1", "--out", ""],
+    ["compare-symmetrisation", "--scene", "glass", "--out", ""],
+    ["verify", "--only", "glass", "--out", ""],
+]
+
+
+@pytest.mark.parametrize("argv", EMPTY_OUT_ROWS, ids=[a[0] for a in EMPTY_OUT_ROWS])
+def test_an_empty_out_is_a_usage_error(tmp_path, capsys, argv):
+    """--out '' used to fall back to the default folder (runs/glass) and run there."""
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    err = capsys.readouterr().err
+    assert stop.value.code == 2
+    assert "--out: expects a folder name, got ''" in err and len(err.splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []  # no runs/ folder, nothing anywhere
+
+
+REPEATED_SET_ROWS = [
+    TINY_GLASS + ["--set", "seed=1", "--set", "seed=2"],
+    ["compare", "--scene", "glass", "--vary", "n_sph=32,40", "--set", "seed=1", "--set",
+     "seed=2"],
+    ["score", "snapshot.hdf5", "--scene", "soundwave", "--set", "alpha=0.8", "--set",
+     "alpha=1"],
+]
+
+
+@pytest.mark.parametrize("argv", REPEATED_SET_ROWS, ids=[a[0] for a in REPEATED_SET_ROWS])
+def test_a_repeated_set_of_one_key_is_a_usage_error(tmp_path, capsys, argv):
+    """--set seed=1 --set seed=2 used to take the last silently."""
+    out = tmp_path / "o"
+    code, _, err = run_cli(argv + ["--out", str(out)], capsys)
+    key = argv[-1].split("=")[0]
+    assert_one_line_errors(err, code, match=f"--set gives {key} twice")
+    assert_empty(out)
+
+
+EXIT_2_ROWS = [
+    TINY_GLASS + ["--set", "n_sph=3000"],
+    TINY_GLASS + ["--checkpoint-every", "0x"],
+    TINY_GLASS + ["--ic", "missing.hdf5"],
+    ["score", "missing.hdf5", "--scene", "sod"],
+    ["compare", "--scene", "glass", "--vary", "bogus=1,2"],
+    ["compare", "--scene", "glass", "--vary", "n_per_side=8,4"],
+    ["compare-symmetrisation", "--scene", "glass", "--variants", "median"],
+]
+
+
+@pytest.mark.parametrize("argv", EXIT_2_ROWS, ids=[" ".join(a[:2]) + " " + a[-1]
+                                                     for a in EXIT_2_ROWS])
+@pytest.mark.parametrize("existing", [False, True], ids=["new folder", "empty folder"])
+def test_exit_2_leaves_nothing_in_out(tmp_path, capsys, argv, existing):
+    out = tmp_path / "o"
+    if existing:
+        out.mkdir()
+    code, _, err = run_cli(argv + ["--out", str(out)], capsys)
+    assert_one_line_errors(err, code)
+    assert_empty(out)
+    assert not (tmp_path / "runs").exists()
+
+
+def test_compare_and_compare_symmetrisation_have_distinct_default_folders(monkeypatch, capsys):
+    """They shared runs/compare_SCENE, so the second refused the first's folder."""
+    from comparisons.harness import compare as compare_module
+    from spf.errors import InputError
+
+    claimed = []
+
+    def claim(path, owner, existing):
+        claimed.append(str(path))
+        raise InputError("stop here")
+
+    monkeypatch.setattr(compare_module, "RunFolder", claim)
+    for argv in (["compare", "--scene", "glass", "--vary", "seed=0,1"],
+                 ["compare-symmetrisation", "--scene", "glass"]):
+        code, _, _ = run_cli(argv, capsys)
+        assert code == 2
+    assert claimed == ["runs/compare_glass", "runs/compare_symmetrisation_glass"]

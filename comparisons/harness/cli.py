@@ -84,8 +84,12 @@ def _parse_sets(pairs):
         if "=" not in pair:
             bad.append(f"--set expects KEY=VALUE, got {pair!r}")
             continue
-        key, value = pair.split("=", 1)
-        overrides[key.strip()] = value.strip()
+        key, value = (part.strip() for part in pair.split("=", 1))
+        if key in overrides:  # the last one used to win silently
+            bad.append(f"--set gives {key} twice ({key}={overrides[key]}, {key}={value}); "
+                       "give each parameter once")
+            continue
+        overrides[key] = value
     if bad:
         raise SceneError(bad)
     return overrides
@@ -212,6 +216,13 @@ def _positive_int(text):
     return value
 
 
+def _folder_name(text):
+    """--out DIR: an empty name is a usage error (it used to fall back to the default folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expects a folder name, got {text!r}")
+    return text
+
+
 def _common(parser):
     parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="print the traceback of an error")
@@ -264,7 +275,8 @@ def build_parser():
                    help="override a scene parameter (repeatable), e.g. --set symmetrisation=harmonic")
     p.add_argument("--ic", metavar="SNAPSHOT", help="take the initial particles from a snapshot "
                    "(checked as a whole first; its box must be the scene's)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default runs/SCENE)")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another run's files first")
     p.add_argument("--force", action="store_true",
@@ -311,7 +323,8 @@ def build_parser():
                         "(default: the particles with GroupIDs = 1)")
     p.add_argument("--group", type=int, default=None, metavar="TAG",
                    help="drag_decelerating: the GroupIDs tag of the clump (default 1)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/score_SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default runs/score_SCENE)")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another run's files first")
     p.set_defaults(func=_score)
@@ -329,8 +342,8 @@ def build_parser():
                         "report of several tiers (--tier full --tier ablation: "
                         "reports/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
-    p.add_argument("--out", metavar="DIR", help="output folder (default reports/TIER, or "
-                   "reports/TIER+TIER for several)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default reports/TIER, or reports/TIER+TIER for several)")
     p.add_argument("--resume", action="store_true",
                    help="reuse finished cases in DIR whose stored parameters match (the full "
                         "tier takes hours; an interrupted run picks up where it stopped)")
@@ -357,7 +370,7 @@ def build_parser():
     p.add_argument("--scene", required=True, help="scene name (see 'spf scenes')")
     p.add_argument("--variants", nargs="+", metavar="NAME",
                    help="symmetrisations to run (default: all four)")
-    _comparison_options(p, "variant")
+    _comparison_options(p, "variant", "runs/compare_symmetrisation_SCENE")
     p.set_defaults(func=_compare)
     p = command("compare", help="run one scene over a grid of parameter values",
                 description="Run SCENE at every point of the grid the --vary axes span (their "
@@ -368,7 +381,7 @@ def build_parser():
     p.add_argument("--vary", action="append", metavar="KEY=V1,V2,...",
                    help="an axis of the grid (repeatable); KEY1,KEY2=V1,V2 varies the keys "
                         "together, e.g. --vary glass_seed,clump_seed=0,1,2")
-    _comparison_options(p, "point")
+    _comparison_options(p, "point", "runs/compare_SCENE")
     p.set_defaults(func=_compare_grid)
     p = command("benchmark", help="time the engine's neighbour, density and force loops",
                 description="Time the neighbour search, density and force loops on a "
@@ -395,7 +408,7 @@ def build_parser():
                                    "and SWIFT's points).")
     p.add_argument("--quick", action="store_true",
                    help="small resolutions and few knobs, the cheap scenes only (minutes)")
-    p.add_argument("--out", metavar="DIR",
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
                    help="output folder (default reports/full/bench; --quick reports/quick/bench)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="sweep only these scenes")
     p.add_argument("--repeats", type=_positive_int, metavar="N",
@@ -473,11 +486,13 @@ def _first_line(error):
 
 
 
-def _comparison_options(p, unit):
-    """The options 'compare' and 'compare-symmetrisation' share (unit: what one run is)."""
+def _comparison_options(p, unit, default_out):
+    """The options 'compare' and 'compare-symmetrisation' share (unit: what one run is;
+    default_out: the command's own default folder, so that one does not refuse the other's)."""
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help=f"override a scene parameter for every {unit} (repeatable)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help=f"output folder (default {default_out})")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another comparison's files first")
     p.add_argument("--force", action="store_true",

@@ -205,7 +205,8 @@ def compare_symmetrisations(scene_name, variants=None, overrides=None, out_dir=N
     if bad:
         raise SceneError(f"unknown symmetrisation(s) {bad}; valid: {', '.join(SYMMETRISATIONS)}")
     passed, out = compare(scene_name, [Axis(("symmetrisation",), tuple(variants))], overrides,
-                          out_dir or Path("runs") / f"compare_{scene_name}", log, overwrite,
+                          out_dir or Path("runs") / f"compare_symmetrisation_{scene_name}", log,
+                          overwrite,
                           force, owner="compare-symmetrisation")
     return out, passed
 
