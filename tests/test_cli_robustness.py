@@ -262,3 +262,58 @@ def test_compare_and_compare_symmetrisation_have_distinct_default_folders(monkey
         code, _, _ = run_cli(argv, capsys)
         assert code == 2
     assert claimed == ["runs/compare_glass", "runs/compare_symmetrisation_glass"]
+
+
+# --- --resume never destroys a run it did not make -----------------------------------------
+
+def _snapshot_of(folder):
+    return {p.name: p.stat().st_mtime_ns for p in folder.iterdir()}
+
+
+@pytest.fixture
+def finished_glass(tmp_path, capsys):
+    out = tmp_path / "glass"
+    code, _, err = run_cli(TINY_GLASS + ["--out", str(out)], capsys)
+    assert code in (0, 1), err
+    assert not (out / "checkpoints").exists()
+    return out
+
+
+def test_resume_without_a_checkpoint_refuses_another_runs_folder(finished_glass, capsys):
+    """It used to say 'starting glass from the beginning' and replace the finished run."""
+    before = _snapshot_of(finished_glass)
+    code, _, err = run_cli(TINY_GLASS + ["--set", "seed=3", "--resume", "--out",
+                                         str(finished_glass)], capsys)
+    assert_one_line_errors(err, code, match=f"output folder {finished_glass} holds another "
+                           "glass run (finished; seed 0 there, 3 asked)")
+    assert "--overwrite" in err and "from the beginning" not in err
+    assert _snapshot_of(finished_glass) == before
+
+
+def test_resume_without_a_checkpoint_of_the_same_finished_run_says_it_is_finished(
+        finished_glass, capsys):
+    before = _snapshot_of(finished_glass)
+    code, _, err = run_cli(TINY_GLASS + ["--resume", "--out", str(finished_glass)], capsys)
+    assert_one_line_errors(err, code, match="this glass run already finished")
+    assert "--overwrite" in err
+    assert _snapshot_of(finished_glass) == before
+
+
+def test_resume_without_a_checkpoint_starts_over_only_where_nothing_is_lost(finished_glass,
+                                                                           capsys):
+    (finished_glass / "metrics.json").unlink()  # killed before its first checkpoint
+    code, _, err = run_cli(TINY_GLASS + ["--resume", "--out", str(finished_glass)], capsys)
+    assert code in (0, 1), err
+    assert "starting glass from the beginning" in err
+    assert (finished_glass / "metrics.json").exists()
+    fresh = finished_glass.parent / "fresh"
+    code, _, err = run_cli(TINY_GLASS + ["--resume", "--out", str(fresh)], capsys)
+    assert code in (0, 1) and "starting glass from the beginning" in err, err
+
+
+def test_resume_with_overwrite_replaces_another_run(finished_glass, capsys):
+    code, _, err = run_cli(TINY_GLASS + ["--set", "seed=3", "--resume", "--overwrite",
+                                         "--out", str(finished_glass)], capsys)
+    assert code in (0, 1), err
+    stored = json.loads((finished_glass / "params.json").read_text())
+    assert stored["parameters"]["seed"] == 3

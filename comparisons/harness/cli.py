@@ -287,7 +287,9 @@ def build_parser():
     p.add_argument("--resume", action="store_true",
                    help="continue the run in DIR from its newest restart file (same scene and "
                         "parameters; the result is identical to an uninterrupted run at the "
-                        "same thread count); with none, start from the beginning")
+                        "same thread count); with none, start from the beginning, in an "
+                        "empty folder or one holding this run unfinished only (another run, "
+                        "or this one finished, is refused; --overwrite replaces it)")
     p.set_defaults(func=_run)
     p = command("score", help="judge another code's snapshots by a scene's own checks",
                 description="Read another SPH code's snapshot of a scene (GADGET/SWIFT HDF5 in "

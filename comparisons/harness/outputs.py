@@ -50,12 +50,16 @@ def output_path_problem(path):
 class RunFolder:
     """A claimed output folder (a context manager); see the module docstring."""
 
-    def __init__(self, path, owner, existing="refuse"):
+    def __init__(self, path, owner, existing="refuse", resumable=None):
+        """resumable: with existing="resume", a function of the folder's path that returns why
+        the run must not continue there (a one-line reason, refused as InputError) or None;
+        it runs under the lock, after the scene check."""
         if existing not in EXISTING:
             raise ValueError(f"existing must be one of {EXISTING}, got {existing!r}")
         self.path = Path(path)
         self.owner = dict(owner)
         self.existing = existing
+        self.resumable = resumable
         self.created = False
         self.fresh = False  # the folder held nothing of value when claimed
         self._fd = None
@@ -121,6 +125,9 @@ class RunFolder:
             if scene is not None and scene != self.owner.get("scene"):
                 raise InputError(f"output folder {self.path} holds a run of scene {scene!r}, "
                                  f"not {self.owner.get('scene')!r}: it cannot be resumed here")
+            problem = self.resumable(self.path) if self.resumable is not None else None
+            if problem:
+                raise InputError(problem)
             return
         for name in others:
             target = self.path / name

@@ -40,7 +40,7 @@ from .provenance import provenance
 from . import interrupts
 from . import progress as progress_module
 from .outputs import RunFolder, move_into, output_path_problem
-from .restart import restart_options
+from .restart import no_checkpoint_problem, restart_options
 
 
 class SceneError(InputError):
@@ -192,8 +192,13 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         raise SceneError(problem)
     # before any work: a bad interval, or a checkpoint of other parameters, is a usage error
     restart = restart_options(out, checkpoint_every, resume, scene.NAME, params_dict(p), ic)
-    if resume:
+    no_checkpoint = restart.pop("no_checkpoint", None)  # the line that says it starts over
+    resumable = None
+    if resume and (no_checkpoint is None or existing != "clear"):
         existing = "resume"
+        if no_checkpoint is not None:  # never start over on another run's files, nor this one's
+            fingerprint = restart["fingerprint"]
+            resumable = lambda path: no_checkpoint_problem(path, fingerprint)  # noqa: E731
     loaded, notes = None, []  # notes: (line, also on stderr)
     if ic is not None:
         loaded = load_initial_conditions(scene, p, ic)
@@ -208,8 +213,10 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         notes.append((f"{label}: {cost_module.summary(estimate)}", False))
     if out is None:
         return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots, restart)
-    with RunFolder(out, {"scene": scene.NAME, "case": case}, existing) as folder:
+    with RunFolder(out, {"scene": scene.NAME, "case": case}, existing, resumable) as folder:
         progress_module.push_log(folder.log)
+        if no_checkpoint is not None:
+            progress_module.log(no_checkpoint, sys.stderr)
         # an immediate exit on Ctrl-C (harness/interrupts.py) still says so in run.log
         forget = interrupts.at_hard_exit(lambda: folder.log(f"{label}: run stopped: "
                                                             "interrupted (Ctrl-C)"))
