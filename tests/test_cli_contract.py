@@ -432,11 +432,14 @@ def test_progress_records_go_to_stderr_and_run_log_when_not_a_terminal(tmp_path,
                                                                        monkeypatch):
     monkeypatch.setattr(progress, "INTERVAL_S", 0.0)  # a record after every step
     out = tmp_path / "o"
-    code, _, err = run_cli(TINY_GLASS + ["--out", str(out)], capsys)
+    longer = [{"t_end=0.05": "t_end=0.2"}.get(a, a) for a in TINY_GLASS]  # ~20 steps
+    code, _, err = run_cli(longer + ["--out", str(out)], capsys)
     assert code in (0, 1)
     records = [line for line in err.splitlines() if line.startswith("[spf] glass: t = ")]
-    assert records, err
-    assert ", step " in records[0] and ", wall " in records[0] and "left" in records[0]
+    assert len(records) > 1 + progress.ESTIMATE_AFTER_STEPS, err
+    assert ", step " in records[0] and ", wall " in records[0]
+    # the time left only once enough steps after the first (which loads the kernels) are timed
+    assert "left" not in records[0] and "left" in records[1 + progress.ESTIMATE_AFTER_STEPS]
     assert "(done)" in (out / "run.log").read_text()
     assert "[spf] glass: t = " in (out / "run.log").read_text()
 
@@ -448,6 +451,17 @@ def test_the_first_run_of_a_fresh_install_says_it_compiles(tmp_path, capsys, mon
     assert code in (0, 1)
     assert err.count("compiling the numba kernels") == 1
     assert "compiling the numba kernels" in (tmp_path / "o" / "run.log").read_text()
+
+
+def test_the_first_estimate_leaves_out_the_kernel_loading():
+    """The first step (kernels loading, 60 s here) used to be extrapolated over the whole run:
+    '~9.2 min left' for a run with 9 s to go."""
+    clock = iter([0.0, 60.0, 60.5]).__next__
+    reporter = progress.ProgressReporter("sod", 0.2, show=False, clock=clock, interval=1e9)
+    reporter(type("State", (), {"step": 1, "time": 0.001})())  # at 60 s: the first step done
+    assert "left" not in reporter.record(0.0015, 5, now=60.5)  # 4 steps timed: too few
+    line = reporter.record(0.02, 1 + progress.ESTIMATE_AFTER_STEPS, now=61.0)
+    assert line.endswith("wall 61 s, ~9 s left"), line  # 1 s for 0.019, 0.18 to go
 
 
 def test_the_reporter_estimates_the_remaining_time():

@@ -317,3 +317,49 @@ def test_resume_with_overwrite_replaces_another_run(finished_glass, capsys):
     assert code in (0, 1), err
     stored = json.loads((finished_glass / "params.json").read_text())
     assert stored["parameters"]["seed"] == 3
+
+
+# --- the cost estimate follows the step controls; compare counts its points -----------------
+
+@pytest.mark.parametrize("overrides, factor", [
+    ({"courant": 0.15}, 2.0),  # dt is proportional to C
+    ({"courant": 1e-9}, 0.3e9),
+    ({"energy_factor": 0.05}, 10.0),  # a limit idle at the default, tightened 10x
+    ({"acceleration_factor": 0.025}, 10.0),
+    ({"courant_only": True, "energy_factor": 0.05}, 1.0),  # the energy limit is off
+    ({"courant": 0.6}, 1.0),  # loosened: the idle limits may take over, not counted
+])
+def test_the_cost_estimate_scales_with_the_step_controls(overrides, factor):
+    from comparisons.harness import runner
+    from comparisons.harness.registry import get_scene
+
+    scene = get_scene("sod")
+    base = runner.estimate_cost(scene, runner.resolve_params(scene, {}))
+    estimate = runner.estimate_cost(scene, runner.resolve_params(scene, overrides))
+    assert estimate.steps == pytest.approx(base.steps * factor, rel=1e-12)
+
+
+def test_a_run_with_a_tiny_courant_factor_is_refused_by_the_cost_limit(monkeypatch, capsys,
+                                                                       tmp_path):
+    """--set courant=1e-9 was estimated at ~63 steps and started ('~111130 h left')."""
+    from comparisons.harness import runner
+
+    def started(*args, **kwargs):
+        raise AssertionError("the run started")
+
+    monkeypatch.setattr(runner, "_run", started)
+    code, _, err = run_cli(["run", "sod", "--set", "resolution=32", "--set", "courant=1e-9",
+                            "--out", str(tmp_path / "o")], capsys)
+    assert_one_line_errors(err, code, match="time steps, more than the limit")
+    assert_empty(tmp_path / "o")
+
+
+def test_compare_says_how_many_points_are_done_and_left(tmp_path):
+    from comparisons.harness.compare import compare, parse_axis
+
+    lines = []
+    compare("glass", [parse_axis("seed=0,1")], {"n_per_side": "8", "t_end": "0.05",
+                                                "n_sph": "32"}, tmp_path / "c", log=lines.append)
+    assert "(point 1 of 2)" in lines[0] and "(point 2 of 2)" in lines[2], lines
+    assert "1 of 2 points done, 1 left, ~" in lines[1] and lines[1].endswith(" left"), lines
+    assert lines[3].endswith("2 of 2 points done, 0 left"), lines

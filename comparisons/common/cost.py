@@ -7,11 +7,20 @@ dt = C h / v_sig (spf.terms.HydroTerm.timestep), with h from the kernel's neighb
 scene's number density. The estimate is of the order of the measured step counts (within a
 factor 2 for the scenes' defaults; tests/test_cli_contract.py holds it to that), which is what a
 refusal needs: the runs it guards against are off by factors of thousands.
+
+A cost hook estimates the steps at the default step controls; ``with_step_controls`` then
+scales them by the controls a run was given (harness.runner.estimate_cost applies it to every
+estimate): a Courant factor C below its default C0 as C0 / C times the steps (dt is
+proportional to C), and an energy or acceleration factor below its default by a ratio r as up
+to r times the steps (those limits do not set the step at the defaults, so a tighter one can at
+most make every step r times shorter); the largest of these counts. Factors above their
+defaults are not counted: the limits idle at the defaults may then set the step. ``--set
+courant=1e-9`` is then 3e8 times the steps, and refused.
 """
 
 import math
 import os
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
 from spf.physics import Hydro
 
@@ -33,6 +42,7 @@ STEP_LIMIT = 1e6
 # (Sod at 128: 589,824 particles, ~270 steps) is 1.6e8.
 WORK_LIMIT = 1e10
 DEFAULT_COURANT = next(f.default for f in fields(Hydro) if f.name == "courant")
+DEFAULT_ENERGY_FACTOR = next(f.default for f in fields(Hydro) if f.name == "energy_factor")
 
 
 # Stored neighbour pairs per particle at N_SPH = 52 with the 10 % skin (measured 70-73): what one
@@ -75,6 +85,25 @@ def courant_steps(t_end, smoothing, signal_speed, courant=DEFAULT_COURANT):
     return t_end * signal_speed / (courant * smoothing)
 
 
+def step_control_factor(p):
+    """How many times the steps at the default step controls a run with parameters ``p`` takes
+    (1 for a scene without step controls); see the module docstring."""
+    from spf.integrator import ACCELERATION_FACTOR
+
+    factor = max(1.0, DEFAULT_COURANT / getattr(p, "courant", DEFAULT_COURANT))
+    if not getattr(p, "courant_only", False):  # courant_only switches the other limits off
+        for name, default in (("energy_factor", DEFAULT_ENERGY_FACTOR),
+                              ("acceleration_factor", ACCELERATION_FACTOR)):
+            factor = max(factor, default / getattr(p, name, default))
+    return factor
+
+
+def with_step_controls(cost, p):
+    """``cost`` (estimated at the default step controls) for the step controls of ``p``."""
+    factor = step_control_factor(p)
+    return cost if factor == 1.0 else replace(cost, steps=cost.steps * factor)
+
+
 def physical_memory_bytes():
     try:
         return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
@@ -102,8 +131,9 @@ def refusals(cost, scene_name, memory_limit=None):
                      "use fewer particles, or --force to try anyway")
     if not cost.steps <= STEP_LIMIT:
         lines.append(f"{scene_name}: the run would take about {cost.steps:.3g} time steps, more "
-                     f"than the limit of {STEP_LIMIT:.3g} (a time or speed parameter is probably "
-                     "off by orders of magnitude); use --force to run it anyway")
+                     f"than the limit of {STEP_LIMIT:.3g} (a time, speed or step-control "
+                     "parameter is probably off by orders of magnitude); use --force to run it "
+                     "anyway")
     elif not cost.work <= WORK_LIMIT:
         lines.append(f"{scene_name}: the run would take about {cost.work:.3g} particle-steps "
                      f"({cost.particles:.3g} particles x {max(cost.steps, 1):.3g} steps or their "

@@ -34,6 +34,7 @@ from ..common.checks import all_passed
 from ..common.jsonio import write_atomic
 from ..common.plotting import save_figure
 from .outputs import RunFolder
+from .progress import format_duration
 from .registry import get_scene
 from .runner import SceneError, estimate_cost, resolve_params, run_scene
 
@@ -93,10 +94,11 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
     if clash:
         raise SceneError(f"parameter(s) {', '.join(clash)} appear in more than one --vary/--set")
     points = grid(axes)
-    refusals = []
+    refusals, work = [], []
     for _, point in points:  # reject bad keys, values and costs before running anything
         p = resolve_params(scene, {**overrides, **point})
         estimate = estimate_cost(scene, p)
+        work.append(estimate.work if estimate is not None else 1.0)
         if estimate is not None and not force:
             refusals += [line for line in cost.refusals(estimate, scene.NAME)
                          if line not in refusals]
@@ -106,12 +108,15 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
     rows, walls, ok, summaries = [], {}, True, []
     with RunFolder(out, {"scene": scene.NAME, "case": owner},
                    "clear" if overwrite else "refuse") as folder:
-        for label, point in points:
-            log(f"[spf compare] {scene_name} {label} ...")
+        for done, (label, point) in enumerate(points):
+            log(f"[spf compare] {scene_name} {label} (point {done + 1} of {len(points)}) ...")
             folder.log(f"{scene_name} {label}")
             _, checks, summary = run_scene(scene, {**overrides, **point}, out / _folder(label),
                                            case=label, write_snapshots=False)
             walls[label] = summary["wall_s"]
+            line = points_left_line(done + 1, walls.values(), work)
+            log(f"[spf compare] {scene_name} {label}: {summary['wall_s']:.1f} s; {line}")
+            folder.log(f"{scene_name} {label}: {summary['wall_s']:.1f} s; {line}")
             ok = ok and all_passed(checks)
             for c in checks:
                 rows.append({"point": label, **point, **c.row()})
@@ -122,6 +127,18 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
         text = scene.tier_markdown(summaries) if hasattr(scene, "tier_markdown") else ""
         _write(rows, points, axes, walls, ok, overrides, out, scene_name, text)
     return ok, out
+
+
+def points_left_line(done, walls, work):
+    """'2 of 5 points done, 3 left, ~40 s left': the time left from the wall time per unit of
+    estimated work (common.cost: particle-steps) of the points done, so that a grid over
+    resolution does not take its cheap first point for the rate."""
+    left = len(work) - done
+    text = f"{done} of {len(work)} points done, {left} left"
+    if left and sum(work[:done]) > 0:
+        seconds = sum(walls) / sum(work[:done]) * sum(work[done:])
+        text += f", ~{format_duration(seconds)} left"
+    return text
 
 
 ACROSS = "across the grid"  # the point label of the scene's rows over all the grid's runs

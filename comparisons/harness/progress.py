@@ -20,6 +20,11 @@ import time
 
 # 10-30 s asked by issue 10: often enough to see a run is alive, rare enough for a log.
 INTERVAL_S = 15.0
+# The time left is extrapolated from the steps after the first one (the first loads or compiles
+# the kernels: a Sod case whose first record came 15 s in, most of it loading, said '~63.6 min
+# left' and ended 4 s later), and only once this many have been timed: a few steps' rate is
+# noise (dt adapts over the first steps).
+ESTIMATE_AFTER_STEPS = 10
 # Measured on this machine (2 cores, load ~7): a tiny glass run took 26.5 s with an empty numba
 # cache and 4.2 s with a warm one; the gravity solvers add their own kernels.
 COMPILE_NOTICE = ("spf: compiling the numba kernels on first use (about half a minute for the "
@@ -72,6 +77,7 @@ class ProgressReporter:
         self.start = clock()
         self.last = self.start
         self.steps = 0
+        self.base = None  # (clock, t, step) after the first step: the rate is measured from it
 
     def __bool__(self):
         """Whether the integrator shows its tqdm bar."""
@@ -80,6 +86,8 @@ class ProgressReporter:
     def __call__(self, state):
         self.steps = state.step
         now = self.clock()
+        if self.base is None:
+            self.base = (now, state.time, state.step)
         if now - self.last >= self.interval:
             self.last = now
             self.emit(state.time, state.step, now)
@@ -90,12 +98,15 @@ class ProgressReporter:
         wall = now - self.start
         if self.t_end > 0:
             fraction = min(max(t / self.t_end, 0.0), 1.0)
-            left = wall * (1.0 - fraction) / fraction if fraction > 0 else math.inf
+            since, t_since, step_since = self.base or (self.start, 0.0, 0)
+            timed = step - step_since >= ESTIMATE_AFTER_STEPS and t > t_since
+            left = ((now - since) * max(self.t_end - t, 0.0) / (t - t_since) if timed
+                    else math.inf)
             where = f"t = {t:.4g}/{self.t_end:.4g} ({fraction:.0%})"
         else:
             left, where = math.nan, f"t = {t:.4g}"
-        remaining = f", ~{_duration(left)} left" if math.isfinite(left) else ""
-        return f"[spf] {self.label}: {where}, step {step}, wall {_duration(wall)}{remaining}"
+        remaining = f", ~{format_duration(left)} left" if math.isfinite(left) else ""
+        return f"[spf] {self.label}: {where}, step {step}, wall {format_duration(wall)}{remaining}"
 
     def emit(self, t, step, now=None):
         log(self.record(t, step, now), self.stream if self.records_to_stream else None)
@@ -108,7 +119,7 @@ class ProgressReporter:
         log(line, self.stream if self.records_to_stream and long else None)
 
 
-def _duration(seconds):
+def format_duration(seconds):
     if not math.isfinite(seconds):
         return "?"
     if seconds < 120:

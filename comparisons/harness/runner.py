@@ -142,11 +142,12 @@ def code_info(specs, scene=None):
 
 
 def estimate_cost(scene, p, n_particles=None):
-    """The scene's Cost for these parameters (None if the scene states none); n_particles
-    replaces its particle count (a run from an initial-condition file)."""
+    """The scene's Cost for these parameters (None if the scene states none), its steps scaled
+    by the run's step controls (common.cost.with_step_controls); n_particles replaces its
+    particle count (a run from an initial-condition file)."""
     if not hasattr(scene, "cost"):
         return None
-    estimate = scene.cost(p)
+    estimate = cost_module.with_step_controls(scene.cost(p), p)
     if n_particles is not None:
         estimate = dataclasses.replace(estimate, particles=int(n_particles))
     return estimate
