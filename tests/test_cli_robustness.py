@@ -363,3 +363,37 @@ def test_compare_says_how_many_points_are_done_and_left(tmp_path):
     assert "(point 1 of 2)" in lines[0] and "(point 2 of 2)" in lines[2], lines
     assert "1 of 2 points done, 1 left, ~" in lines[1] and lines[1].endswith(" left"), lines
     assert lines[3].endswith("2 of 2 points done, 0 left"), lines
+
+
+# --- the compile notice ---------------------------------------------------------------------
+
+def _cold_environment(tmp_path):
+    numba_cache = tmp_path / "numba-cache"
+    numba_cache.mkdir(exist_ok=True)
+    return {**os.environ, "NUMBA_CACHE_DIR": str(numba_cache),
+            "SPF_CACHE_DIR": str(tmp_path / "spf-cache")}
+
+
+def test_the_first_run_with_an_empty_numba_cache_says_it_compiles(tmp_path):
+    """The check behind the notice looked for numba's cache on plain functions and was always
+    False; stopped once the notice is out (compiling everything takes ~30 s)."""
+    process = _start(TINY_GLASS, tmp_path / "o", env=_cold_environment(tmp_path))
+    seen = []
+    for line in process.stderr:
+        seen.append(line)
+        if "compiling the numba kernels" in line:
+            break
+    else:
+        process.wait()
+        pytest.fail(f"no compile notice: {''.join(seen)}")
+    _interrupt(process)
+
+
+@pytest.mark.slow
+def test_the_compile_notice_is_said_on_the_first_run_only(tmp_path):
+    environment = _cold_environment(tmp_path)
+    runs = [subprocess.run([sys.executable, "-m", "comparisons.harness.cli", *TINY_GLASS,
+                            "--out", str(tmp_path / name)], cwd=REPOSITORY, env=environment,
+                           capture_output=True, text=True) for name in ("first", "second")]
+    assert [run.returncode in (0, 1) for run in runs] == [True, True], runs[0].stderr
+    assert ["compiling the numba kernels" in run.stderr for run in runs] == [True, False]

@@ -129,18 +129,27 @@ def format_duration(seconds):
     return f"{seconds / 3600:.1f} h"
 
 
+# Kernels every hydro run calls (the pair list), compiled with cache=True at module level: their
+# cache index files say whether numba's cache (NUMBA_CACHE_DIR, else __pycache__) is warm. The
+# density and force loops themselves are closures made per choice of symmetrisation and kernel
+# (spf.density._density_loop), so they are not attributes to look at; hydro_forces and
+# density_sum, looked at before, are plain functions, and the check was always False.
+CACHE_PROBES = (("spf.neighbours", "build_cell_list"), ("spf.neighbours", "_symmetric_completion"))
+
+
 def numba_cache_is_cold():
     """True when numba's on-disk cache holds none of the engine's hot kernels (the first run
     of a fresh install); False when it does or when it cannot be told."""
-    try:
-        from spf.density import density_sum
-        from spf.hydro import hydro_forces
-
-        paths = [kernel._cache._cache_file._index_path for kernel in (hydro_forces, density_sum)]
-    except (ImportError, AttributeError):  # numba's cache layout is not public API
-        return False
+    import importlib
     import os
 
+    paths = []
+    for module, name in CACHE_PROBES:
+        try:  # numba's cache layout is not public API: unknown means not cold
+            paths.append(getattr(importlib.import_module(module), name)
+                         ._cache._cache_file._index_path)
+        except (ImportError, AttributeError):
+            return False
     return not any(os.path.exists(path) for path in paths)
 
 
