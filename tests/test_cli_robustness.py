@@ -397,3 +397,32 @@ def test_the_compile_notice_is_said_on_the_first_run_only(tmp_path):
                            capture_output=True, text=True) for name in ("first", "second")]
     assert [run.returncode in (0, 1) for run in runs] == [True, True], runs[0].stderr
     assert ["compiling the numba kernels" in run.stderr for run in runs] == [True, False]
+
+
+# --- parameter help states the real constraint ----------------------------------------------
+
+CONSTRAINT_ROWS = [  # (scene, words in 'spf scenes', overrides refused, overrides accepted)
+    ("sod", "a multiple of 4 x glass_n_per_side (32 at the default glass_n_per_side = 8)",
+     {"resolution": 48}, {"resolution": 96}),
+    ("sedov", "a multiple of glass_n_per_side (default 16)", {"resolution": 24},
+     {"resolution": 48}),
+    ("soundwave", "with initial=glass, a multiple of transverse_particles",
+     {"initial": "glass", "resolution": 12}, {"initial": "glass", "resolution": 16}),
+]
+
+
+@pytest.mark.parametrize("scene, words, refused, accepted", CONSTRAINT_ROWS,
+                         ids=[row[0] for row in CONSTRAINT_ROWS])
+def test_scene_help_states_the_constraint_the_scene_checks(capsys, scene, words, refused,
+                                                           accepted):
+    """'spf scenes sod' said 'resolution: valid >= 1' where it must be a multiple of 32."""
+    from comparisons.harness import runner
+    from comparisons.harness.registry import get_scene
+
+    code, out, _ = run_cli(["scenes", scene], capsys)
+    line = next(line for line in out.splitlines() if line.strip().startswith("resolution ="))
+    assert code == 0 and words in line, line
+    module = get_scene(scene)
+    with pytest.raises(runner.SceneError, match="must be a multiple of"):
+        runner.resolve_params(module, refused)
+    runner.resolve_params(module, accepted)

@@ -26,6 +26,9 @@ class Spec:
 
     minimum, maximum: inclusive bounds; above, below: exclusive bounds; choices: the valid
     values of a text parameter. Bounds of a tuple parameter apply to each of its entries.
+    constraint: a rule the scene's ``parameter_problems`` checks (one that involves other
+    parameters), in words for ``spf scenes``: text, or a function of the defaults (name ->
+    value) returning text, so that the numbers it quotes are the defaults'.
     """
 
     meaning: str
@@ -35,6 +38,12 @@ class Spec:
     above: float = None
     below: float = None
     choices: tuple = None
+    constraint: object = None
+
+    def constraint_text(self, defaults):
+        if self.constraint is None:
+            return ""
+        return self.constraint(defaults) if callable(self.constraint) else self.constraint
 
     def valid_text(self):
         """The valid values in words, e.g. '> 0', 'in [0, 1)', 'one of: kernel, arithmetic'."""
@@ -64,10 +73,11 @@ class Spec:
 
 
 def parameter(default, meaning, *, units="", minimum=None, maximum=None, above=None, below=None,
-              choices=None):
-    """A dataclass field with its default and its ``Spec`` (meaning, units, valid range)."""
+              choices=None, constraint=None):
+    """A dataclass field with its default and its ``Spec`` (meaning, units, valid range, and
+    the constraint its scene checks)."""
     spec = Spec(meaning, units, minimum, maximum, above, below,
-                None if choices is None else tuple(choices))
+                None if choices is None else tuple(choices), constraint)
     return dataclasses.field(default=default, metadata={METADATA_KEY: spec})
 
 
@@ -89,12 +99,14 @@ def type_name(kind):
 def describe(params_class):
     """[{name, type, default, meaning, units, valid}] for every field of a Params class."""
     hints = typing.get_type_hints(params_class)
+    defaults = {f.name: default_of(f) for f in dataclasses.fields(params_class)}
     rows = []
     for f in dataclasses.fields(params_class):
         spec = spec_of(f) or Spec("(not documented)")
+        rule = spec.constraint_text(defaults)
         rows.append({"name": f.name, "type": type_name(hints.get(f.name, object)),
                      "default": default_of(f), "meaning": spec.meaning, "units": spec.units,
-                     "valid": spec.valid_text()})
+                     "valid": spec.valid_text() + (f", {rule}" if rule else "")})
     return rows
 
 

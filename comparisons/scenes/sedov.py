@@ -90,7 +90,9 @@ SWEEP_L1 = f"L1 density in {SHELL[0]} < r/R < {SHELL[1]} vs SWIFT at {SWEEP_RESO
 @dataclass(frozen=True)
 class Params(HydroOptions):
     resolution: int = parameter(32, "particles per unit length (per side of the unit box)",
-                                units="1/code length", minimum=1)
+                                units="1/code length", minimum=1,
+                                constraint=lambda d: "with the glass, a multiple of "
+                                f"glass_n_per_side (default {d['glass_n_per_side']})")
     glass_n_per_side: int = parameter(16, "particles per side of the glass tile; resolution "
                                       "must be a multiple of it", units="particles", minimum=1)
     glass_seed: int = parameter(0, "random seed of the glass tile", minimum=0)

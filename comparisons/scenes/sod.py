@@ -81,7 +81,10 @@ SWEEP_L1 = f"L1 density in {WINDOW[0]} < x < {WINDOW[1]}"  # what the stress tie
 @dataclass(frozen=True)
 class Params(HydroOptions):
     resolution: int = parameter(64, "left-state particles per unit length along x (SWIFT: 64, "
-                                "128)", units="1/code length", minimum=1)
+                                "128)", units="1/code length", minimum=1,
+                                constraint=lambda d: "with the glass, a multiple of 4 x "
+                                f"glass_n_per_side ({4 * d['glass_n_per_side']} at the default "
+                                f"glass_n_per_side = {d['glass_n_per_side']})")
     glass_n_per_side: int = parameter(8, "particles per side of the glass tile; resolution "
                                       "must be a multiple of 4x this", units="particles",
                                       minimum=1)

@@ -67,7 +67,9 @@ PHASE_ORDER = 1.5  # 25 % margin on it
 @dataclass(frozen=True)
 class Params(HydroOptions):
     resolution: int = parameter(32, "particles per wavelength along x",
-                                units="1/wavelength", minimum=1)
+                                units="1/wavelength", minimum=1,
+                                constraint="with initial=glass, a multiple of "
+                                "transverse_particles")
     initial: str = parameter("lattice", "unperturbed particles: a cubic lattice or a tiled glass",
                              choices=INITIALS)
     # issue 3; below 1 so that the density rho0 (1 + A sin kx) stays positive
