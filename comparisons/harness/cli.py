@@ -84,8 +84,12 @@ def _parse_sets(pairs):
         if "=" not in pair:
             bad.append(f"--set expects KEY=VALUE, got {pair!r}")
             continue
-        key, value = pair.split("=", 1)
-        overrides[key.strip()] = value.strip()
+        key, value = (part.strip() for part in pair.split("=", 1))
+        if key in overrides:  # the last one used to win silently
+            bad.append(f"--set gives {key} twice ({key}={overrides[key]}, {key}={value}); "
+                       "give each parameter once")
+            continue
+        overrides[key] = value
     if bad:
         raise SceneError(bad)
     return overrides
@@ -217,6 +221,13 @@ def _positive_int(text):
     return value
 
 
+def _folder_name(text):
+    """--out DIR: an empty name is a usage error (it used to fall back to the default folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expects a folder name, got {text!r}")
+    return text
+
+
 def _common(parser):
     parser.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                         help="print the traceback of an error")
@@ -269,7 +280,8 @@ def build_parser():
                    help="override a scene parameter (repeatable), e.g. --set symmetrisation=harmonic")
     p.add_argument("--ic", metavar="SNAPSHOT", help="take the initial particles from a snapshot "
                    "(checked as a whole first; its box must be the scene's)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default runs/SCENE)")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another run's files first")
     p.add_argument("--force", action="store_true",
@@ -280,7 +292,9 @@ def build_parser():
     p.add_argument("--resume", action="store_true",
                    help="continue the run in DIR from its newest restart file (same scene and "
                         "parameters; the result is identical to an uninterrupted run at the "
-                        "same thread count); with none, start from the beginning")
+                        "same thread count); with none, start from the beginning, in an "
+                        "empty folder or one holding this run unfinished only (another run, "
+                        "or this one finished, is refused; --overwrite replaces it)")
     p.set_defaults(func=_run)
     p = command("score", help="judge another code's snapshots by a scene's own checks",
                 description="Read another SPH code's snapshot of a scene (GADGET/SWIFT HDF5 in "
@@ -316,7 +330,8 @@ def build_parser():
                         "(default: the particles with GroupIDs = 1)")
     p.add_argument("--group", type=int, default=None, metavar="TAG",
                    help="drag_decelerating: the GroupIDs tag of the clump (default 1)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/score_SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default runs/score_SCENE)")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another run's files first")
     p.set_defaults(func=_score)
@@ -334,7 +349,7 @@ def build_parser():
                         "report of several tiers (--tier full --tier ablation: "
                         "runs/verify/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/verify/TIER, "
+    p.add_argument("--out", metavar="DIR", type=_folder_name, help="output folder (default runs/verify/TIER, "
                    "untracked, or runs/verify/TIER+TIER for several; the committed reports "
                    "are made with --out reports/TIER). The end of the run names the verdicts "
                    "that differ from the committed report's")
@@ -370,7 +385,7 @@ def build_parser():
     p.add_argument("--scene", required=True, help="scene name (see 'spf scenes')")
     p.add_argument("--variants", nargs="+", metavar="NAME",
                    help="symmetrisations to run (default: all four)")
-    _comparison_options(p, "variant")
+    _comparison_options(p, "variant", "runs/compare_symmetrisation_SCENE")
     p.set_defaults(func=_compare)
     p = command("compare", help="run one scene over a grid of parameter values",
                 description="Run SCENE at every point of the grid the --vary axes span (their "
@@ -381,7 +396,7 @@ def build_parser():
     p.add_argument("--vary", action="append", metavar="KEY=V1,V2,...",
                    help="an axis of the grid (repeatable); KEY1,KEY2=V1,V2 varies the keys "
                         "together, e.g. --vary glass_seed,clump_seed=0,1,2")
-    _comparison_options(p, "point")
+    _comparison_options(p, "point", "runs/compare_SCENE")
     p.set_defaults(func=_compare_grid)
     p = command("benchmark", help="time the engine's neighbour, density and force loops",
                 description="Time the neighbour search, density and force loops on a "
@@ -408,7 +423,7 @@ def build_parser():
                                    "and SWIFT's points).")
     p.add_argument("--quick", action="store_true",
                    help="small resolutions and few knobs, the cheap scenes only (minutes)")
-    p.add_argument("--out", metavar="DIR",
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
                    help="output folder (default runs/verify/full/bench, --quick "
                         "runs/verify/quick/bench: beside the untracked report of 'spf verify', "
                         "which then shows them; the committed ones: --out reports/TIER/bench)")
@@ -457,17 +472,44 @@ class _PipeSafe:
         return getattr(self._stream, name)
 
 
+def _classify(error, InputError, NumericalBreakdown):
+    """(exit code, one-line message) of an error that ended a command."""
+    from . import interrupts
+
+    # first: anything raised because of Ctrl-C (a KeyboardInterrupt inside numba's dispatch
+    # surfaces as SystemError) is an interrupt, whatever its type
+    if interrupts.is_interrupt(error):
+        return interrupts.EXIT_INTERRUPTED, interrupts.MESSAGE
+    if isinstance(error, InputError):
+        return EXIT_USAGE, None
+    if isinstance(error, NumericalBreakdown):
+        return EXIT_NUMERICS, f"spf: stopped, the numerics broke down: {_first_line(error)}"
+    if isinstance(error, MemoryError):
+        return EXIT_USAGE, ("spf: error: out of memory; use fewer particles (see the estimate "
+                            "in run.log)")
+    if isinstance(error, OSError):
+        where = f": {error.filename}" if error.filename else ""
+        return EXIT_USAGE, f"spf: error: {error.strerror or _first_line(error)}{where}"
+    if not isinstance(error, Exception):  # GeneratorExit and the like: not ours to swallow
+        raise error
+    # a bug: say so in one line; --debug gives the traceback
+    return EXIT_INTERNAL, (f"spf: internal error: {type(error).__name__}: {_first_line(error)} "
+                           "(a bug in spf; rerun with --debug for the traceback)")
+
+
 def _first_line(error):
     text = str(error).strip()
     return text.splitlines()[0] if text else type(error).__name__
 
 
 
-def _comparison_options(p, unit):
-    """The options 'compare' and 'compare-symmetrisation' share (unit: what one run is)."""
+def _comparison_options(p, unit, default_out):
+    """The options 'compare' and 'compare-symmetrisation' share (unit: what one run is;
+    default_out: the command's own default folder, so that one does not refuse the other's)."""
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help=f"override a scene parameter for every {unit} (repeatable)")
-    p.add_argument("--out", metavar="DIR", help="output folder (default runs/compare_SCENE)")
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help=f"output folder (default {default_out})")
     p.add_argument("--overwrite", action="store_true",
                    help="clear an output folder that holds another comparison's files first")
     p.add_argument("--force", action="store_true",
@@ -475,10 +517,32 @@ def _comparison_options(p, unit):
 
 
 def main(argv=None):
-    from spf.errors import InputError, NumericalBreakdown
+    """Run the command line; returns the exit code. Called with no argv, as the program
+    (the ``spf`` script, ``python -m comparisons.harness.cli``), it also owns the process's
+    Ctrl-C (harness/interrupts.py) and leaves an interrupted command at once with exit 130;
+    called with argv (tests, in-process) it returns 130."""
+    from . import interrupts
 
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    program = argv is None
+    if program:
+        interrupts.install()
+    code = _main(argv)
+    if program and code == interrupts.EXIT_INTERRUPTED:
+        interrupts.exit_now(code)
+    return code
+
+
+def _main(argv):
+    from . import interrupts
+
+    try:
+        from spf.errors import InputError, NumericalBreakdown
+
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        print(interrupts.MESSAGE, file=sys.stderr)
+        return interrupts.EXIT_INTERRUPTED
     debug = getattr(args, "debug", False)
     stdout = sys.stdout
     sys.stdout = _PipeSafe(stdout)
@@ -492,23 +556,13 @@ def main(argv=None):
 
     try:
         return args.func(args)
-    except InputError as error:
-        return fail(EXIT_USAGE, [f"spf: error: {line}" for line in error.problems])
-    except NumericalBreakdown as error:
-        return fail(EXIT_NUMERICS, [f"spf: stopped, the numerics broke down: "
-                                    f"{_first_line(error)}"])
-    except MemoryError:
-        return fail(EXIT_USAGE, ["spf: error: out of memory; use fewer particles (see the "
-                                 "estimate in run.log)"])
-    except OSError as error:
-        where = f": {error.filename}" if error.filename else ""
-        return fail(EXIT_USAGE, [f"spf: error: {error.strerror or _first_line(error)}{where}"])
-    except KeyboardInterrupt:
-        return fail(130, ["spf: interrupted"])
-    except Exception as error:  # a bug: say so in one line; --debug gives the traceback
-        return fail(EXIT_INTERNAL, [f"spf: internal error: {type(error).__name__}: "
-                                    f"{_first_line(error)} (a bug in spf; rerun with --debug "
-                                    "for the traceback)"])
+    except SystemExit:
+        raise
+    except BaseException as error:
+        code, line = _classify(error, InputError, NumericalBreakdown)
+        if code == EXIT_USAGE and isinstance(error, InputError):
+            return fail(code, [f"spf: error: {problem}" for problem in error.problems])
+        return fail(code, [line])
     finally:
         try:
             sys.stdout.flush()

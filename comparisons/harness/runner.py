@@ -37,9 +37,10 @@ from ..common import parameters
 from ..common.engine_options import step_options
 from ..common.jsonio import write_json
 from .provenance import provenance
+from . import interrupts
 from . import progress as progress_module
 from .outputs import RunFolder, move_into, output_path_problem
-from .restart import restart_options
+from .restart import no_checkpoint_problem, restart_options
 
 
 class SceneError(InputError):
@@ -141,11 +142,12 @@ def code_info(specs, scene=None):
 
 
 def estimate_cost(scene, p, n_particles=None):
-    """The scene's Cost for these parameters (None if the scene states none); n_particles
-    replaces its particle count (a run from an initial-condition file)."""
+    """The scene's Cost for these parameters (None if the scene states none), its steps scaled
+    by the run's step controls (common.cost.with_step_controls); n_particles replaces its
+    particle count (a run from an initial-condition file)."""
     if not hasattr(scene, "cost"):
         return None
-    estimate = scene.cost(p)
+    estimate = cost_module.with_step_controls(scene.cost(p), p)
     if n_particles is not None:
         estimate = dataclasses.replace(estimate, particles=int(n_particles))
     return estimate
@@ -191,8 +193,13 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         raise SceneError(problem)
     # before any work: a bad interval, or a checkpoint of other parameters, is a usage error
     restart = restart_options(out, checkpoint_every, resume, scene.NAME, params_dict(p), ic)
-    if resume:
+    no_checkpoint = restart.pop("no_checkpoint", None)  # the line that says it starts over
+    resumable = None
+    if resume and (no_checkpoint is None or existing != "clear"):
         existing = "resume"
+        if no_checkpoint is not None:  # never start over on another run's files, nor this one's
+            fingerprint = restart["fingerprint"]
+            resumable = lambda path: no_checkpoint_problem(path, fingerprint)  # noqa: E731
     loaded, notes = None, []  # notes: (line, also on stderr)
     if ic is not None:
         loaded = load_initial_conditions(scene, p, ic)
@@ -207,8 +214,13 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
         notes.append((f"{label}: {cost_module.summary(estimate)}", False))
     if out is None:
         return _run(scene, p, None, ic, loaded, notes, progress, case, write_snapshots, restart)
-    with RunFolder(out, {"scene": scene.NAME, "case": case}, existing) as folder:
+    with RunFolder(out, {"scene": scene.NAME, "case": case}, existing, resumable) as folder:
         progress_module.push_log(folder.log)
+        if no_checkpoint is not None:
+            progress_module.log(no_checkpoint, sys.stderr)
+        # an immediate exit on Ctrl-C (harness/interrupts.py) still says so in run.log
+        forget = interrupts.at_hard_exit(lambda: folder.log(f"{label}: run stopped: "
+                                                            "interrupted (Ctrl-C)"))
         try:
             return _run(scene, p, folder, ic, loaded, notes, progress, case, write_snapshots,
                         restart)
@@ -217,6 +229,7 @@ def run_scene(scene, overrides=None, out_dir=None, ic=None, progress=None, case=
             folder.log(f"{label}: run {kind}: {type(error).__name__}: {error}")
             raise
         finally:
+            forget()
             progress_module.pop_log(folder.log)
 
 

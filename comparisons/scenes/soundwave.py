@@ -90,7 +90,9 @@ FIT_ERROR_SIGMAS = 2.0
 @dataclass(frozen=True)
 class Params(HydroOptions):
     resolution: int = parameter(32, "particles per wavelength along x",
-                                units="1/wavelength", minimum=1)
+                                units="1/wavelength", minimum=1,
+                                constraint="even on the fcc lattice; with initial=glass, a "
+                                "multiple of transverse_particles")
     initial: str = parameter("fcc", "unperturbed particles: a face-centred cubic lattice, a "
                              "simple cubic lattice (unstable: a negative control) or a tiled "
                              "glass", choices=INITIALS)
