@@ -349,8 +349,8 @@ def build_parser():
                         "report of several tiers (--tier full --tier ablation: "
                         "runs/verify/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
-    p.add_argument("--out", metavar="DIR", type=_folder_name, help="output folder (default runs/verify/TIER, "
-                   "untracked, or runs/verify/TIER+TIER for several; the committed reports "
+    p.add_argument("--out", metavar="DIR", type=_folder_name,
+                   help="output folder (default runs/verify/TIER, untracked, or runs/verify/TIER+TIER for several; the committed reports "
                    "are made with --out reports/TIER). The end of the run names the verdicts "
                    "that differ from the committed report's")
     p.add_argument("--resume", action="store_true",
