@@ -350,9 +350,10 @@ def build_parser():
                         "runs/verify/full+ablation; a model two tiers share runs once)")
     p.add_argument("--only", nargs="+", metavar="SCENE", help="run only these scenes")
     p.add_argument("--out", metavar="DIR", type=_folder_name,
-                   help="output folder (default runs/verify/TIER, untracked, or runs/verify/TIER+TIER for several; the committed reports "
-                   "are made with --out reports/TIER). The end of the run names the verdicts "
-                   "that differ from the committed report's")
+                   help="output folder (default runs/verify/TIER, untracked, or "
+                   "runs/verify/TIER+TIER for several; the committed reports are made with "
+                   "--out reports/TIER). The end of the run names the verdicts that differ "
+                   "from the committed report's")
     p.add_argument("--resume", action="store_true",
                    help="reuse finished cases in DIR whose stored parameters match (the full "
                         "tier takes hours; an interrupted run picks up where it stopped)")
