@@ -45,14 +45,15 @@ def _score(argv, capsys):
 def test_spf_score_reports_the_swift_sod_l1_of_the_readme(tmp_path, capsys, scheme):
     snapshot = peers.path("sod", 32, scheme)
     code, out, err = _score([snapshot, "--scene", "sod", "--out", tmp_path / "s"], capsys)
-    assert code in (0, 1), err  # verdicts, not an input error
+    assert code == 0, err  # a correct code passes every check it is scored on
+    assert "spf / SWIFT" not in out  # the scored code is not called spf
     assert "SWIFT 2026.04" in out and "resolution 32" in out
     summary = json.loads((tmp_path / "s" / "metrics.json").read_text())
     rows = _rows(summary)
     for field, name in SOD_L1_ROWS.items():
         assert rows[name]["measured"] == pytest.approx(README_SOD_L1[scheme][field],
                                                        rel=README_RELATIVE_TOLERANCE)
-        assert f"{name}:" in out and rows[name]["passed"] in (True, False)
+        assert f"{name}:" in out and rows[name]["passed"] is None  # measured: a ranking
     assert summary["code"] == {"name": "SWIFT", "version": "2026.04",
                                "revision": "v2026.04-57-g8a8f0d79-dirty", "source": "the file"}
     table = pd.read_csv(tmp_path / "s" / "results.csv")
@@ -64,10 +65,10 @@ def test_spf_score_reports_the_swift_sod_l1_of_the_readme(tmp_path, capsys, sche
 def test_spf_score_reports_the_swift_sedov_blast_of_the_readme(tmp_path, capsys, scheme):
     code, _, err = _score([peers.path("sedov", 32, scheme), "--scene", "sedov", "--initial",
                            peers.initial_path("sedov", 32), "--out", tmp_path / "s"], capsys)
-    assert code in (0, 1), err
+    assert code == 0, err  # a correct code passes every check it is scored on
     rows = _rows(json.loads((tmp_path / "s" / "metrics.json").read_text()))
     measured = (rows["shock radius r_peak/R"]["measured"],
-                rows["binned peak density vs SWIFT at 32"]["measured"],
+                rows["binned peak density"]["measured"],
                 rows["total energy drift"]["measured"])
     assert measured == pytest.approx(README_SEDOV[scheme], rel=README_RELATIVE_TOLERANCE)
 

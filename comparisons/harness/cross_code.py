@@ -58,9 +58,12 @@ def _spf_case(runs, scene_name, resolution):
 
 
 def _exact(row):
-    """The exact (ideal) value a judged row is compared with, or None."""
+    """The exact (ideal) value a row is compared with, or None: a judged row's expected value;
+    0 for an L1 norm against the exact solution (a measured value since the layered judge)."""
+    if row["kind"] == "info":
+        return 0.0 if row["check"].startswith("L1 ") and " / " not in row["check"] else None
     expected = row.get("expected")
-    if row["kind"] == "info" or expected is None or not math.isfinite(float(expected)):
+    if expected is None or not math.isfinite(float(expected)):
         return None
     return float(expected)
 
@@ -73,8 +76,8 @@ def compare_rows(spf_rows, peer_summaries):
     out = []
     for row in spf_rows:
         name = row["check"]
-        if row["kind"] == "info" or RATIO_MARK in name:
-            continue
+        if RATIO_MARK in name or (row["kind"] == "info" and _exact(row) is None):
+            continue  # a ratio, or a measured value with nothing to be closer to
         if not all(name in rows for rows in peer_rows.values()):
             continue
         values = {"spf": float(row["measured"]),

@@ -302,7 +302,9 @@ def score_snapshots(scene_name, paths, *, resolution=None, time=None, code=None,
                       else final.code["version"], "source": "the command line"}
     result = scored_result(scene, p, final, start if scene.NAME in NEEDS_INITIAL else None)
     case = code_label(final.code)
-    checks = [another_code(dataclasses.replace(c, case=case)) for c in scene.metrics(result, p)]
+    checks = [dataclasses.replace(c, case=case) for c in scene.metrics(result, p)]
+    if not final.by_spf:  # spf's own snapshot repeats spf run's rows exactly
+        checks = [another_code(c) for c in checks]
     notes = final.notes + (start.notes if start is not None else [])
     notes += [f"{s.label} (t = {s.time:.6g}) not used" for s in ignored]
     summary = {"scene": scene.NAME, "case": case, "checks": [c.row() for c in checks],
