@@ -115,17 +115,27 @@ class Hydro:
 
 @dataclass(frozen=True)
 class Gravity:
-    """Self-gravity of all particles through ``spf.gravity.accelerations``."""
+    """Self-gravity of all particles through ``spf.gravity.accelerations``.
+
+    background_group: None (every pair), or a group tag (Particles.group) whose pairs among
+    themselves are left out, every pair with another particle kept (method "p3m" only): a
+    uniform medium whose self-gravity the problem does not need, e.g. one whose Jeans length
+    exceeds the box.
+    """
 
     softening: float
     method: str = "direct"
     softening_kernel: str = "plummer"
     G: float = 1.0
     options: dict = field(default_factory=dict)
+    background_group: int = None
 
     def __post_init__(self):
         if not self.softening >= 0.0:
             raise ValueError(f"Gravity.softening must be >= 0, got {self.softening!r}")
+        if self.background_group is not None and self.method != "p3m":
+            raise ValueError(f"Gravity.background_group needs method 'p3m', got "
+                             f"{self.method!r}")
 
 
 @dataclass(frozen=True)

@@ -287,9 +287,11 @@ class GravityTerm:
         if self.periodic and not state.box.is_cubic:
             raise ValueError("periodic gravity needs a cubic box")
         box = state.box.lengths[0] if self.periodic else None
+        background = (None if spec.background_group is None
+                      else p.group == spec.background_group)
         acceleration = self.solver(p.position, p.mass, spec.softening, method=spec.method,
                                    softening_kernel=spec.softening_kernel, box=box, G=spec.G,
-                                   **spec.options)
+                                   background=background, **spec.options)
         acceleration = np.asarray(acceleration[0] if isinstance(acceleration, tuple)
                                   else acceleration)
         state.acceleration += acceleration

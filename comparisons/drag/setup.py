@@ -85,6 +85,10 @@ class DragParams:
                                      units="kpc", above=0.0)
     softening_kernel: str = parameter("spline", "softening law", choices=SOFTENING_KERNELS)
     gravity_method: str = parameter("p3m", "periodic gravity solver", choices=PERIODIC_METHODS)
+    # The medium's gravity on itself (see gravity() below): off by default, every pair with a
+    # clump particle kept
+    medium_self_gravity: bool = parameter(False, "include the gravity of the hot medium on "
+                                          "itself (negligible: its Jeans length exceeds the box)")
     h_min_kpc: float = parameter(36.0, "smallest smoothing length", units="kpc", minimum=0.0)
     n_sph: int = parameter(52, "neighbours within 2h (N_SPH), counting the particle itself",
                            units="particles", minimum=2)
@@ -301,9 +305,34 @@ def grazer_ids(p, count):
     return tuple(int(i) for i in particles.ids[pick])
 
 
+# The P3M mesh when only the clump's pairs are computed (medium_self_gravity off): 32^3
+# (r_cut = 0.47 Mpc) keeps the solver's relative error model (the table in spf.gravity.periodic
+# is in mesh units) and costs 1/8 of the 64^3 mesh's FFTs, which then dominate (four mesh
+# solves: the clump's mesh and every particle's); 32^3 against 64^3 for the same pairs: 7e-4
+# rms relative difference (13,000 random + 100 clustered particles).
+CLUMP_PAIRS_MESH = 32
+
+
 def gravity(p):
+    """The P3M gravity of the clump (on itself and on the medium) and of the medium on the
+    clump; the medium's gravity on itself is left out unless ``medium_self_gravity``.
+
+    Why it may be: the hot medium is Jeans-stable in the box, lambda_J = c_s (pi/(G rho))^(1/2)
+    = 7.6 Mpc at 1e7 K (24 Mpc at 1e8 K) > L = 2 Mpc, so its self-gravity only acts on its
+    density perturbations, with (L_pert/lambda_J)^2 ~ 1e-3 of their pressure force. Measured
+    on drag_fixed at the default (step 250; benchmarks/results/drag_speed.md): the medium's
+    gravity on hot particles within 0.3 Mpc of the clump is 6e-4 of their hydro acceleration
+    (rms; the clump's gravity on them 1.7e-2), and on the clump 0.5 % of its particles' hydro
+    acceleration, almost all of it a uniform pull (the constant-velocity constraint removes it
+    in drag_fixed; in drag_decelerating it is kept, as every pair with the clump is). It cost
+    half of every step (the 13,100-particle pair sum and the 64^3 meshes); the drag results
+    with and without it are compared in that record."""
+    if p.medium_self_gravity:
+        return Gravity(softening=p.softening_kpc * KPC, method=p.gravity_method,
+                       softening_kernel=p.softening_kernel, G=UNITS.gravitational_constant)
     return Gravity(softening=p.softening_kpc * KPC, method=p.gravity_method,
-                   softening_kernel=p.softening_kernel, G=UNITS.gravitational_constant)
+                   softening_kernel=p.softening_kernel, G=UNITS.gravitational_constant,
+                   options={"n_mesh": CLUMP_PAIRS_MESH}, background_group=MEDIUM)
 
 
 def repulsion(p):

@@ -77,7 +77,7 @@ def _validated_arrays(pos, mass):
 
 def accelerations(pos, mass, softening, *, method="direct", softening_kernel="plummer",
                   box=None, G=1.0, theta=0.5, return_potential=False, spline_convention="gadget",
-                  **solver_options):
+                  background=None, **solver_options):
     """Gravitational accelerations a_i = -grad phi_i of N particles (and phi_i if asked).
 
     Pair law a_i = -G sum_j m_j F(r_ij) (x_i - x_j), phi_i = -G sum_j m_j P(r_ij), with the
@@ -95,6 +95,9 @@ def accelerations(pos, mass, softening, *, method="direct", softening_kernel="pl
     return_potential : also return the (N,) potentials.
     spline_convention : how eps maps to the spline support h_s (:data:`SPLINE_CONVENTIONS`):
         "gadget" h_s = 2.8 eps (Plummer-equivalent), "two_eps" h_s = 2 eps.
+    background : None, or an (N,) boolean mask (method "p3m" only): pairs of two background
+        particles are left out (a medium whose self-gravity is negligible), every other pair
+        kept; accelerations only.
     **solver_options : per method, ``GRAVITY_METHODS[method].options`` (tree: leaf_size;
         p3m: n_mesh, split_cells, cutoff_splits, interlace).
 
@@ -135,9 +138,14 @@ def accelerations(pos, mass, softening, *, method="direct", softening_kernel="pl
         box = float(box)
         if not (np.isfinite(box) and box > 0.0):
             raise ValueError(f"box must be finite and > 0, got {box!r}")
+        if background is not None and method != "p3m":
+            raise ValueError(f"background is supported by method 'p3m' only, not {method!r}")
+        extra = {} if background is None else {"background": background}
         acc, pot = entry.solver(pos, mass, G, kernel_id, length, box,
-                                potential=return_potential, **solver_options)
+                                potential=return_potential, **extra, **solver_options)
     else:
+        if background is not None:
+            raise ValueError(f"background is supported by method 'p3m' only, not {method!r}")
         if box is not None:
             raise ValueError(f"method {method!r} is for isolated systems; box={box!r} given "
                              "(use method='p3m' for a periodic box)")

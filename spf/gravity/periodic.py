@@ -62,7 +62,7 @@ import numpy as np
 import scipy.fft
 from numba import njit
 
-from spf.gravity.periodic_short_range import short_range
+from spf.gravity.periodic_short_range import cross_short_range, short_range
 from spf.gravity.softening import KERNEL_SPLINE
 
 ROOT_PI = math.sqrt(math.pi)
@@ -179,9 +179,9 @@ def mesh_operators(n_mesh, box, split_radius):
     return green, gradient
 
 
-def mesh_long_range(pos, mass, box, n_mesh, split_radius, G, workers, potential=True):
-    """Long-range accelerations and potentials (None unless asked for) at ``pos`` from one
-    Gaussian-filtered TSC mesh."""
+def mesh_long_range(pos, mass, box, n_mesh, split_radius, G, workers, potential=True, at=None):
+    """Long-range accelerations and potentials (None unless asked for) at ``pos`` (or at the
+    wrapped positions ``at``) from one Gaussian-filtered TSC mesh of the masses at ``pos``."""
     cell = box / n_mesh
     rho = np.zeros((n_mesh, n_mesh, n_mesh))
     tsc_deposit(pos, mass, n_mesh, cell, rho)
@@ -193,14 +193,15 @@ def mesh_long_range(pos, mass, box, n_mesh, split_radius, G, workers, potential=
     if potential:
         spectra[3] = phi_k
     fields = scipy.fft.irfftn(spectra, s=rho.shape, axes=(1, 2, 3), workers=workers)
-    acc = np.empty((pos.shape[0], 3))
-    pot = np.empty(pos.shape[0] if potential else 0)
-    tsc_interpolate(pos, n_mesh, cell, np.ascontiguousarray(fields), acc, pot)
+    at = pos if at is None else at
+    acc = np.empty((at.shape[0], 3))
+    pot = np.empty(at.shape[0] if potential else 0)
+    tsc_interpolate(at, n_mesh, cell, np.ascontiguousarray(fields), acc, pot)
     return acc, (pot if potential else None)
 
 
 def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25,
-               cutoff_splits=6.0, interlace=True, potential=True):
+               cutoff_splits=6.0, interlace=True, potential=True, background=None):
     """Periodic P3M accelerations and potentials. Returns (acc, pot) in the caller's order;
     pot is None if ``potential`` is False (its mesh, interpolation and pair sums are skipped).
 
@@ -209,6 +210,11 @@ def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25
     the diagonal, which cancels the odd aliases of the assignment (Hockney & Eastwood 1988)
     and cuts the pair-force error ~10x for twice the mesh work.  Positions are
     wrapped into [0, box).
+
+    ``background``: a boolean mask (N,) or None. Pairs of two background particles are left
+    out; every other pair keeps the law above: a foreground particle feels every particle, a
+    background particle only the foreground (p3m_cross). For a uniform medium whose
+    self-gravity the problem does not need (Jeans length beyond the box); accelerations only.
     """
     n_mesh = int(n_mesh)
     if n_mesh < 8:
@@ -228,6 +234,24 @@ def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25
     workers = numba.get_num_threads()
     wrapped = np.ascontiguousarray(np.mod(pos, box))
     wrapped[wrapped >= box] = 0.0  # np.mod can return box itself for tiny negative inputs
+    if background is not None:
+        if potential:
+            raise ValueError("p3m with a background gives accelerations only (potential=False)")
+        background = np.asarray(background, dtype=bool)
+        if background.shape != (pos.shape[0],):
+            raise ValueError(f"background must be a boolean mask of shape ({pos.shape[0]},), "
+                             f"got shape {background.shape}")
+        mesh = (n_mesh, split_radius, r_cut, interlace, workers)
+        acc = np.zeros((pos.shape[0], 3))
+        front, back = np.flatnonzero(~background), np.flatnonzero(background)
+        everyone = np.arange(pos.shape[0])
+        if front.size:  # foreground targets: every source; background targets: the foreground
+            acc[front] = p3m_cross(wrapped, mass, everyone, front, wrapped, box, G, kernel_id,
+                                   length, *mesh)
+            if back.size:
+                acc[back] = p3m_cross(wrapped[front], mass[front], front, back, wrapped, box, G,
+                                      kernel_id, length, *mesh)
+        return acc, None
     acc, pot = mesh_long_range(wrapped, mass, box, n_mesh, split_radius, G, workers, potential)
     if interlace:
         shifted = np.mod(wrapped + 0.5 * box / n_mesh, box)
@@ -246,3 +270,22 @@ def p3m_solver(pos, mass, G, kernel_id, length, box, n_mesh=64, split_cells=1.25
         pot += (G * mass / (split_radius * ROOT_PI)
                 + 4.0 * np.pi * G * mass.sum() * split_radius ** 2 / box ** 3)
     return acc, pot
+
+
+def p3m_cross(source_pos, source_mass, source_index, target_index, wrapped, box, G, kernel_id,
+              length, n_mesh, split_radius, r_cut, interlace, workers):
+    """P3M accelerations at the particles ``target_index`` (rows of the wrapped positions
+    ``wrapped``) from the sources alone (wrapped positions, masses, their rows): the mesh of
+    the sources read at the targets, plus the pairs within r_cut (cross_short_range), the law
+    of p3m_solver for each pair kept; a particle among both exerts no force on itself."""
+    targets = wrapped[target_index]
+    acc, _ = mesh_long_range(source_pos, source_mass, box, n_mesh, split_radius, G, workers,
+                             False, at=targets)
+    if interlace:
+        shift = 0.5 * box / n_mesh
+        acc_shifted, _ = mesh_long_range(np.mod(source_pos + shift, box), source_mass, box,
+                                         n_mesh, split_radius, G, workers, False,
+                                         at=np.mod(targets + shift, box))
+        acc = 0.5 * (acc + acc_shifted)
+    return acc + cross_short_range(targets, target_index, source_pos, source_mass,
+                                   source_index, box, split_radius, r_cut, G, kernel_id, length)

@@ -304,3 +304,82 @@ def short_range(pos, mass, box, split_radius, r_cut, G, kernel_id, length, poten
     pot = np.empty(pos.shape[0])
     pot[order] = pot_sorted
     return acc, pot
+
+
+@njit(cache=True, error_model="numpy")
+def _target_pairs(tx, ty, tz, target_index, sx, sy, sz, smass, source_index, box, n_cells,
+                  cell_start, table, inv_step, r_cut, softening, length, G, acc):
+    """Short-range sums at the targets from the cell-sorted sources (cells of side >= r_cut, the
+    +-1 stencil), a pair whose target and source are one particle (equal index) skipped.
+    Serial: used where either side is a few hundred particles (cross_short_range)."""
+    r_cut2 = r_cut * r_cut
+    inv_length = 1.0 / length if length > 0.0 else 0.0
+    scale = n_cells / box
+    reach = 1 if n_cells >= 3 else 0
+    for t in range(tx.shape[0]):
+        xi = tx[t]
+        yi = ty[t]
+        zi = tz[t]
+        c_x = min(int(xi * scale), n_cells - 1)
+        c_y = min(int(yi * scale), n_cells - 1)
+        c_z = min(int(zi * scale), n_cells - 1)
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        for ox in range(-reach, reach + 1):
+            wx, shx = _wrap(c_x + ox, n_cells, box)
+            for oy in range(-reach, reach + 1):
+                wy, shy = _wrap(c_y + oy, n_cells, box)
+                base = (wx * n_cells + wy) * n_cells
+                for oz in range(-reach, reach + 1):
+                    wz, shz = _wrap(c_z + oz, n_cells, box)
+                    for k in range(cell_start[base + wz], cell_start[base + wz + 1]):
+                        dx = xi - (sx[k] + shx)
+                        dy = yi - (sy[k] + shy)
+                        dz = zi - (sz[k] + shz)
+                        if reach == 0:
+                            dx -= box * math.floor(dx / box + 0.5)
+                            dy -= box * math.floor(dy / box + 0.5)
+                            dz -= box * math.floor(dz / box + 0.5)
+                        r2 = dx * dx + dy * dy + dz * dz
+                        if r2 >= r_cut2 or source_index[k] == target_index[t]:
+                            continue
+                        if softening == SOFTENING_NEWTON and r2 == 0.0:
+                            continue
+                        soft_force, _ = _softened_law(r2, softening, length, inv_length, False)
+                        mf = smass[k] * (soft_force - _interpolate(math.sqrt(r2), table,
+                                                                    inv_step, 0))
+                        ax += mf * dx
+                        ay += mf * dy
+                        az += mf * dz
+        acc[t, 0] = -G * ax
+        acc[t, 1] = -G * ay
+        acc[t, 2] = -G * az
+
+
+def cross_short_range(target_pos, target_index, source_pos, source_mass, source_index, box,
+                      split_radius, r_cut, G, kernel_id, length):
+    """Short-range accelerations at ``target_pos`` (wrapped) from the sources alone (wrapped
+    positions, masses), the law of :func:`short_range`; a target and a source with the same
+    index are one particle (no self-force). For few targets or few sources (the pairs of a
+    clump), where the stencil copy of :func:`short_range` would not pay."""
+    n_cells = int(box / r_cut)  # cells >= r_cut: the +-1 stencil holds every pair
+    if n_cells < 3:
+        n_cells = 1  # one cell, the minimum image per pair
+    cell_start, order, _ = build_cells(source_pos, box, n_cells)
+    spos = np.ascontiguousarray(source_pos[order].T)
+    table, inv_step = long_range_table(float(split_radius), float(r_cut))
+    if not length > 0.0:
+        softening = SOFTENING_NEWTON
+    elif kernel_id == KERNEL_SPLINE:
+        softening = SOFTENING_SPLINE
+    else:
+        softening = SOFTENING_PLUMMER
+    tpos = np.ascontiguousarray(target_pos.T)
+    acc = np.empty((target_pos.shape[0], 3))
+    _target_pairs(tpos[0], tpos[1], tpos[2], np.ascontiguousarray(target_index, dtype=np.int64),
+                  spos[0], spos[1], spos[2], np.ascontiguousarray(source_mass[order]),
+                  np.ascontiguousarray(np.asarray(source_index, dtype=np.int64)[order]),
+                  float(box), n_cells, cell_start, table, inv_step, float(r_cut), softening,
+                  float(length), float(G), acc)
+    return acc
