@@ -267,7 +267,18 @@ SKIN_BINS = 64  # classes of h (log-spaced) for the skin criterion below
 @njit(cache=True)
 def skin_covers(position, built_at, lengths, h, radius):
     """True if a pair list built at ``built_at`` to radii ``radius`` still holds every pair
-    within 2 max(h_i, h_j) now (the pairs any loop needs).
+    within 2 max(h_i, h_j) now (the pairs any loop needs): skin_use(...) <= radius for all."""
+    use = skin_use(position, built_at, lengths, h)
+    for k in range(use.shape[0]):
+        if not use[k] <= radius[k]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def skin_use(position, built_at, lengths, h):
+    """Per particle, the search radius at the build that the pairs it needs now call for: the
+    list holds them all when skin_use <= radius everywhere.
 
     With d_k = x_k - x_k(build) (minimum image) and a pair (i, j) in which i has the larger h
     now, r(build) <= r(now) + |d_i - d_j| < 2 h_i + |d_i - d_j|, which is <= R_i (so the pair
@@ -278,8 +289,9 @@ def skin_covers(position, built_at, lengths, h, radius):
     exhausts the medium's wide skin, not its own narrow one.
     """
     n = position.shape[0]
+    use = np.empty(n)
     if n == 0:
-        return True
+        return use
     low = math.log(h[0])
     high = low
     for k in range(n):
@@ -311,9 +323,74 @@ def skin_covers(position, built_at, lengths, h, radius):
             centre = 0.5 * (box_lo[b, a] + box_hi[b, a])
             offset2 += (moved[k, a] - centre) ** 2
             half2 += (0.5 * (box_hi[b, a] - box_lo[b, a])) ** 2
-        if not 2.0 * h[k] + math.sqrt(offset2) + math.sqrt(half2) <= radius[k]:
-            return False
-    return True
+        use[k] = 2.0 * h[k] + math.sqrt(offset2) + math.sqrt(half2)
+    return use
+
+
+@njit(cache=True)
+def widen_rows(offsets, index, built_at, new_radius, rows, lengths):
+    """The pair list of ``neighbour_list(built_at, R')`` from the one built to radii R, where
+    R' = ``new_radius`` >= R differs only at the particles ``rows`` (a few, ascending): their rows
+    listed again by brute force over every particle (r_ij < max(R'_i, R'_j) at the build
+    positions), each new partner j given i at the end of its row. The pairs are those of a
+    rebuild to R'; a row's order may differ (sums over it agree to round-off).
+
+    O(len(rows) N + pairs): for the few particles whose h outgrew the skin in one step, where
+    a rebuild would cost O(N) searches. Returns (offsets, index)."""
+    n = offsets.shape[0] - 1
+    m = rows.shape[0]
+    slot = np.full(n, -1, dtype=np.int64)  # t for rows[t], -1 for the rows kept
+    for t in range(m):
+        slot[rows[t]] = t
+    counts = np.zeros(m, dtype=np.int64)
+    extra = np.zeros(n, dtype=np.int64)
+    new_offsets = np.zeros(n + 1, dtype=np.int64)
+    new_index = np.empty(0, dtype=index.dtype)
+    cursor = np.empty(n, dtype=np.int64)
+    for listing in (False, True):  # count, then list
+        if listing:
+            for i in range(n):
+                size = (counts[slot[i]] if slot[i] >= 0
+                        else offsets[i + 1] - offsets[i] + extra[i])
+                new_offsets[i + 1] = new_offsets[i] + size
+            new_index = np.empty(new_offsets[n], dtype=index.dtype)
+            for i in range(n):
+                cursor[i] = new_offsets[i]
+                if slot[i] < 0:  # the old row first
+                    for k in range(offsets[i], offsets[i + 1]):
+                        new_index[cursor[i]] = index[k]
+                        cursor[i] += 1
+        for t in range(m):
+            f = rows[t]
+            for j in range(n):
+                if j == f:
+                    continue
+                r2 = 0.0
+                for c in range(3):
+                    d = periodic_delta(built_at[f, c] - built_at[j, c], lengths[c])
+                    r2 += d * d
+                reach = max(new_radius[f], new_radius[j])
+                if not r2 < reach * reach:
+                    continue
+                if listing:
+                    new_index[cursor[f]] = j
+                    cursor[f] += 1
+                else:
+                    counts[t] += 1
+                if slot[j] >= 0:
+                    continue  # a widened row: listed in full by its own pass
+                listed = False  # in j's old row already (searched, so no rounding doubt)
+                for k in range(offsets[j], offsets[j + 1]):
+                    if index[k] == f:
+                        listed = True
+                        break
+                if not listed:
+                    if listing:
+                        new_index[cursor[j]] = f
+                        cursor[j] += 1
+                    else:
+                        extra[j] += 1
+    return new_offsets, new_index
 
 
 @njit(cache=True, parallel=True)

@@ -19,8 +19,8 @@ from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydr
 from .hydro import balsara_factor, hydro_forces
 from .hydro_active import start_divergence, subset_forces
 from .kernels import kernel_id
-from .neighbours import (kernel_lengths, neighbour_list, permute_pairs, row_pairs,
-                         skin_covers)
+from .neighbours import (kernel_lengths, neighbour_list, permute_pairs, row_pairs, skin_use,
+                         widen_rows)
 from .species import GasSubset
 from .symmetrisation import symmetrisation_id
 
@@ -32,6 +32,12 @@ FORCE, CONSTRAINT, MEASUREMENT = "force", "constraint", "measurement"
 # 1.25 N_SPH before its first.
 ROW_ROOM_FACTOR = 1.25
 ROW_ROOM_SPARE = 8
+# When at most this many particles have outgrown the pair list's skin, their rows are widened
+# (neighbours.widen_rows, O(rows x N)) instead of a rebuild (O(N) searches): the hydra update
+# grows a re-expanding h by up to ~20 % in a step, beyond a 10 % skin, and in the drag scenes a
+# handful of hot particles next to the clump did so almost every step (measured on drag_fixed,
+# 13,100 particles: 1-9 such particles, and 97 rebuilds in 101 steps, each ~3x a force loop).
+WIDEN_MAX_ROWS = 64
 
 class HydroTerm:
     """SPH density and forces (spf.physics.Hydro) on the gas; collisionless particles (dark
@@ -65,6 +71,7 @@ class HydroTerm:
         self.row_room = None  # per gas particle: the room its row gets at the next query
         self.handed_order = None  # the gas's cell order this term gave the integrator at its build
         self.builds = 0  # pair-list builds so far (the skin's effect, for diagnostics)
+        self.widenings = 0  # lists widened at a few rows instead (WIDEN_MAX_ROWS)
 
     @property
     def conserves_energy(self):
@@ -93,11 +100,13 @@ class HydroTerm:
             offsets, index, built_at, radius, ids = self.pairs
             pairs = {"offsets": offsets, "index": index, "built_at": built_at, "radius": radius,
                      "ids": ids}
-        return {"first": self.first, "builds": self.builds, "pairs": pairs,
+        return {"first": self.first, "builds": self.builds, "widenings": self.widenings,
+                "pairs": pairs,
                 "handed_order": self.handed_order}
 
     def load_state_dict(self, d):
         self.first, self.builds = d["first"], d["builds"]
+        self.widenings = int(d.get("widenings", 0))
         self.handed_order = d["handed_order"]
         pairs = d["pairs"]
         self.pairs = None if pairs is None else (pairs["offsets"], pairs["index"],
@@ -107,8 +116,21 @@ class HydroTerm:
         """The gas's pair list (R = 2 h (1 + skin) at its build), rebuilt only when the Verlet
         skin no longer covers the particles' relative motion (neighbours.skin_covers)."""
         if self.pairs is not None:
-            offsets, index, built_at, radius, _ = self.pairs
-            if skin_covers(position, built_at, kernel_lengths(state.box), h, radius):
+            offsets, index, built_at, radius, ids = self.pairs
+            lengths = kernel_lengths(state.box)
+            use = skin_use(position, built_at, lengths, h)
+            outgrown = np.flatnonzero(~(use <= radius))
+            if outgrown.size == 0:
+                return offsets, index
+            # the outgrown rows widened to what they need now plus a fresh skin, if few
+            wider = use[outgrown] + 2.0 * h[outgrown] * self.spec.neighbour_skin
+            if outgrown.size <= WIDEN_MAX_ROWS and self.spec.neighbour_skin > 0.0 and (
+                    not state.box.periodic or wider.max() < 0.5 * state.box.lengths.min()):
+                radius = radius.copy()
+                radius[outgrown] = wider
+                offsets, index = widen_rows(offsets, index, built_at, radius, outgrown, lengths)
+                self.pairs = (offsets, index, built_at, radius, ids)
+                self.widenings += 1
                 return offsets, index
         radius = 2.0 * h * (1.0 + self.spec.neighbour_skin)
         offsets, index, _, order = neighbour_list(position, radius, state.box)

@@ -9,7 +9,8 @@ import pytest
 
 from spf import terms
 from spf.integrator import run
-from spf.neighbours import brute_force_pairs, neighbour_list, permute_pairs, skin_covers
+from spf.neighbours import (brute_force_pairs, neighbour_list, permute_pairs, skin_covers,
+                            skin_use, widen_rows)
 from spf.particles import Box, Particles
 from spf.physics import Hydro
 
@@ -94,6 +95,39 @@ def test_permuted_pair_list_is_the_list_of_the_permuted_particles():
         row = index[offsets[order[k]]:offsets[order[k] + 1]]
         inverse = np.argsort(order)
         assert np.array_equal(new_index[new_offsets[k]:new_offsets[k + 1]], inverse[row])
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_widened_rows_list_the_pairs_of_a_rebuild(seed):
+    """A few rows widened (widen_rows) hold exactly the pairs of a list rebuilt to the wider
+    radii, each once; a row widened past a neighbour's radius appears in that neighbour's row."""
+    rng = np.random.default_rng(seed)
+    n = 300
+    box = Box((1.0, 1.0, 1.0))
+    position = rng.random((n, 3))
+    radius = rng.uniform(0.08, 0.16, n)
+    offsets, index, _, _ = neighbour_list(position, radius, box)
+    rows = np.sort(rng.choice(n, size=7, replace=False))
+    wider = radius.copy()
+    wider[rows] *= rng.uniform(1.1, 1.8, rows.size)
+    new_offsets, new_index = widen_rows(offsets, index, position, wider, rows, box.lengths)
+    expected = brute_force_pairs(position, wider, box)
+    assert np.array_equal(listed_pairs(new_offsets, new_index), expected)
+    assert new_offsets[-1] == expected.sum()  # no pair listed twice
+    assert expected.sum() > listed_pairs(offsets, index).sum()  # the widening added pairs
+
+
+def test_skin_use_is_what_skin_covers_compares():
+    """skin_covers accepts a list exactly when skin_use <= radius at every particle."""
+    rng = np.random.default_rng(3)
+    n = 200
+    position = rng.random((n, 3))
+    h = rng.uniform(0.03, 0.06, n)
+    moved = (position + 0.004 * rng.standard_normal((n, 3))) % 1.0
+    use = skin_use(moved, position, np.ones(3), h)
+    assert np.all(use >= 2.0 * h)
+    for radius in (use * 1.001, use * 0.999, np.where(np.arange(n) == 5, use * 0.999, use * 2)):
+        assert skin_covers(moved, position, np.ones(3), h, radius) == bool(np.all(use <= radius))
 
 
 def knotted_gas(n=1500, seed=7):
