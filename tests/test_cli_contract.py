@@ -20,6 +20,7 @@ from comparisons.harness import cli, progress, runner
 from comparisons.harness.cli import main
 from comparisons.harness.outputs import MARKER, RunFolder
 from comparisons.harness.registry import get_scene, scene_names
+from comparisons.harness.verify import scene_tiers
 from spf.errors import NumericalBreakdown
 from spf.particles import Box, Particles
 from spf.snapshot import write_snapshot
@@ -143,7 +144,7 @@ def test_every_scene_parameter_carries_metadata_and_its_defaults_are_valid():
             assert spec_of(f) is not None, f"{name}.{f.name} has no parameter() metadata"
             assert spec_of(f).meaning
         runner.resolve_params(scene)  # the defaults pass every check
-        for tier in getattr(scene, "TIERS", {}).values():
+        for tier in (scene_tiers(scene) or {}).values():
             for overrides in tier.values():
                 runner.resolve_params(scene, overrides)  # so does every case of every tier
         assert all(row["meaning"] != "(not documented)" for row in describe(scene.Params))

@@ -6,6 +6,7 @@ import pytest
 
 from comparisons.harness.contract import missing_pieces
 from comparisons.harness.registry import get_scene, scene_names
+from comparisons.harness.verify import scene_tiers
 
 
 @pytest.mark.parametrize("name", scene_names())
@@ -15,5 +16,6 @@ def test_scene_has_the_contract(name):
     assert scene.NAME == name
     assert dataclasses.is_dataclass(scene.Params)
     assert scene.Params.__dataclass_params__.frozen
-    if hasattr(scene, "TIERS"):
-        assert set(scene.TIERS) <= {"quick", "full", "stress", "ablation"}
+    tiers = scene_tiers(scene)
+    if tiers is not None:
+        assert set(tiers) <= {"quick", "full", "stress", "ablation"}

@@ -105,7 +105,7 @@ def test_a_model_run_twice_enters_once_with_its_longest_run():
 
 
 def test_cases_that_repeat_a_model_are_merged():
-    full = drag_fixed.TIERS["full"]
+    full = drag_fixed.tiers()["full"]
     keys = [(runs.physics_key(runs.resolved_parameters({"overrides": o}, drag_fixed.Params)),
              o.get("glass_seed", 0)) for o in full.values()]
     assert len(keys) == len(set(keys))
@@ -224,7 +224,7 @@ def test_ablation_cases_span_settings_models_and_realisations():
         cases.ABLATION_COMBINATIONS)
     both = cases.settings({"a": (1, 2, 3), "b": ("x", "y")}, combinations=({"a": 2, "b": "y"},))
     assert both == [{}, {"a": 2}, {"a": 3}, {"b": "y"}, {"a": 2, "b": "y"}]
-    fixed = drag_fixed.TIERS["ablation"]
+    fixed = drag_fixed.tiers()["ablation"]
     assert len(fixed) == n_settings * len(cases.FIXED_CLAIM_MODELS) * len(
         setup.REALISATION_SEEDS)
     assert {o.get("clump_preparation", "relaxed") for o in fixed.values()} == set(
@@ -272,10 +272,42 @@ def test_ablation_tier_through_spf_verify(tmp_path, monkeypatch):
     tiers = {"ablation": {f"{prep} {seed}": {**seeded(MACH3, seed), "clump_preparation": prep}
                           for prep in setup.CLUMP_PREPARATIONS for seed in (0, 1)}}
     monkeypatch.setattr(drag_decelerating, "Params", Small)
-    monkeypatch.setattr(drag_decelerating, "TIERS", tiers)
+    monkeypatch.setattr(drag_decelerating, "tiers", lambda: tiers)
     outcome = verify("ablation", only=["drag_decelerating"], out_dir=tmp_path / "report",
                      log=lambda *_: None)
     results = pd.read_csv(outcome.out / "results.csv")
     assert results["check"].str.startswith("ablation [clump_preparation=contrast100]").any()
     report = (outcome.out / "report.md").read_text()
     assert "Ablation matrix (decelerating)" in report
+
+
+def test_the_case_lists_are_outside_the_code_hash(monkeypatch):
+    """The code hash of a drag scene is over files that do not include comparisons/drag/cases.py
+    (the run code never imports it), while the run code's files are in it; so adding a case, an
+    axis value or a combination there changes no hash, and the tiers see the new cases."""
+    from pathlib import Path
+
+    from comparisons.harness import provenance
+
+    before = {}
+    for scene in (drag_fixed, drag_decelerating):
+        names = {Path(f).as_posix() for f in provenance.scene_files(scene.__name__)}
+        assert "comparisons/drag/cases.py" not in names, scene.NAME
+        assert {"comparisons/drag/setup.py", f"comparisons/scenes/{scene.NAME}.py"} <= names
+        before[scene.NAME] = provenance.code_hash(scene.__name__)
+    tiers_before = drag_fixed.tiers()
+    monkeypatch.setattr(cases, "ABLATION_COMBINATIONS",
+                        ({"neighbour_count": "interacting", "density_estimate": "gather"},))
+    monkeypatch.setattr(cases, "SET1_MACHS",
+                        {**cases.SET1_MACHS, 1e7: (3.0, *cases.SET1_MACHS[1e7])})
+    provenance.code_hash.cache_clear()
+    assert {s.NAME: provenance.code_hash(s.__name__)
+            for s in (drag_fixed, drag_decelerating)} == before
+    assert len(drag_fixed.tiers()["ablation"]) > len(tiers_before["ablation"])
+    assert len(drag_fixed.tiers()["full"]) > len(tiers_before["full"])
+
+
+def test_ablation_axes_are_the_options_the_run_code_names():
+    """cases.ABLATION_AXES (tier definitions) varies exactly setup.ABLATION_OPTIONS (the run
+    code's list, which decides a run's Table rows)."""
+    assert tuple(cases.ABLATION_AXES) == setup.ABLATION_OPTIONS

@@ -5,8 +5,13 @@ Case names are for folders and the report only; every row is keyed on the parame
 (comparisons.drag.runs), so renaming a case changes no row. Cases that would run the same model
 twice (the same physics and seed; see runs.physics_key) are merged, keeping the longest run.
 
-Adding an engine option to the ablation is one line in ABLATION_AXES (its DragParams field and
-setup.ENGINE_OPTIONS entry being the other two).
+Adding an engine option to the ablation is one line in ABLATION_AXES (its DragParams field,
+setup.ENGINE_OPTIONS entry and setup.ABLATION_OPTIONS name being the others).
+
+This module is not run code: the scenes read it only in their ``tiers()`` hook, which the code
+hash (comparisons.harness.provenance) leaves out, because a case only chooses parameters and
+every run records its parameters. So adding a case, a value of an axis or a combination here
+re-runs nothing that is stored; the run code must never import this module (a test says so).
 """
 
 from spf.symmetrisation import SYMMETRISATIONS
@@ -16,6 +21,8 @@ from . import setup
 
 # The options the ablation varies, each with its values, the default first (issue 12 item 3:
 # the engine's unstated choices, and the clump's preparation).
+# Its keys are setup.ABLATION_OPTIONS (run code: which parameters may differ from the defaults
+# in a run that is still one of the paper's models).
 ABLATION_AXES = {
     "clump_preparation": setup.CLUMP_PREPARATIONS,
     "neighbour_count": ("support", "interacting"),
@@ -27,8 +34,7 @@ ABLATION_AXES = {
 # combination the one-at-a-time matrix points to): ({key: value, ...}, ...).
 ABLATION_COMBINATIONS = ()
 
-PRIMARY_T, ALTERNATIVE_T = 1e8, 1e7  # set 5 and set 6: the printed reading's medium, and the
-# alternative reading's (docs/design.md, "Drag law")
+PRIMARY_T, ALTERNATIVE_T = setup.PRIMARY_T, setup.ALTERNATIVE_T
 SET2_MODELS = (("1/3", 1e8, 500.0), ("1", 1e7, 500.0), ("2", 1e7, 1000.0))  # sec. 4, set 2
 SET1_MACHS = {1e7: (2.0, 1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1),
               1e8: (1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1)}
@@ -151,3 +157,21 @@ def ablation_cases(claim_models, params_class, axes=None):
             cases.update(realised(f"{setting_label(setting)} | {name}",
                                   {**overrides, **setting}))
     return merged(cases, params_class)
+
+
+def fixed_tiers(params_class):
+    """drag_fixed's cases per tier."""
+    return {
+        # Quick: set 5's arithmetic model for 0.3 Mpc of travel (~0.6 Gyr): the drag must
+        # oppose the motion; the paper comparison rows are computed but this run claims none.
+        "quick": {"quick: Mach 1 arithmetic, 0.3 Mpc": {"travel_mpc": 0.3,
+                                                         "compare_with_paper": False}},
+        "full": fixed_full_cases(params_class),
+        "ablation": ablation_cases(FIXED_CLAIM_MODELS, params_class),
+    }
+
+
+def decelerating_tiers(params_class):
+    """drag_decelerating's cases per tier (no quick case: a decelerating run is hours long)."""
+    return {"quick": {}, "full": decelerating_full_cases(params_class),
+            "ablation": ablation_cases(DECELERATING_CLAIM_MODELS, params_class)}

@@ -223,9 +223,9 @@ def figure2(summaries, params_class, path):
     both readings, with eq. 4 and R_eff = 2 h_ij."""
     import matplotlib.pyplot as plt
 
-    from . import cases, fixed_rows, runs, stats
+    from . import fixed_rows, runs, setup, stats
 
-    axes = tuple(cases.ABLATION_AXES)
+    axes = setup.ABLATION_OPTIONS
     models = [m for m in runs.models_of(runs.runs_from(summaries, params_class))
               if runs.setting(m.params, axes) == runs.default_setting(params_class, axes)]
     set5 = fixed_rows.set5_models(models, params_class, axes)

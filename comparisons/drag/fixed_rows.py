@@ -9,8 +9,8 @@ from reference import tittley2001 as paper
 from spf.symmetrisation import SYMMETRISATIONS
 
 from ..common import checks
-from . import cases
 from . import runs
+from . import setup
 from . import stats
 from .run_checks import ALTERNATIVE, alternative
 
@@ -27,7 +27,7 @@ VELOCITY_EXPONENT_RANGES = ((0.09, 0.6), (0.9, 2.1))  # subsonic (Mach 0.1-0.5),
 PLATEAU_RANGE = (0.09, 0.21)  # Mach 0.1-0.2: the paper's open question (sec. 6)
 SET5_PAPER = {"kernel": paper.SET5_DRAG_KERNEL, "arithmetic": paper.SET5_DRAG_ARITHMETIC,
               "harmonic": paper.SET5_DRAG_HARMONIC}
-MEDIUM = {cases.PRIMARY_T: "", cases.ALTERNATIVE_T: ALTERNATIVE}  # set 5/6 medium -> row prefix
+MEDIUM = {setup.PRIMARY_T: "", setup.ALTERNATIVE_T: ALTERNATIVE}  # set 5/6 medium -> row prefix
 
 
 def _free(*keys):

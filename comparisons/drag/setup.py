@@ -57,6 +57,13 @@ ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "be
                   "neighbour_count", "density_estimate", "viscosity_density", "courant",
                   "energy_factor")
 TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
+PRIMARY_T, ALTERNATIVE_T = 1e8, 1e7  # set 5 and set 6: the printed reading's medium, and the
+# alternative reading's (docs/design.md, "Drag law"); the rows name them (fixed_rows.MEDIUM)
+# The parameters the ablation tier varies (comparisons.drag.cases.ABLATION_AXES, whose values
+# are tier definitions, outside the code hash): a run off their defaults is still one of the
+# paper's models for its Table rows (drag_decelerating.table_rows), so the names are run code.
+ABLATION_OPTIONS = ("clump_preparation", "neighbour_count", "density_estimate",
+                    "viscosity_density", "tc92_pairs")
 
 
 @dataclass(frozen=True)

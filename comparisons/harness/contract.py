@@ -9,7 +9,7 @@ from typing import Any, Protocol, runtime_checkable
 
 REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
             "metrics")
-OPTIONAL = ("figure", "run_options", "TIERS", "METRICS_VERSION", "tier_checks", "tier_markdown",
+OPTIONAL = ("figure", "run_options", "TIERS", "tiers", "METRICS_VERSION", "tier_checks", "tier_markdown",
             "tier_figure", "case_is_judged", "discussion", "claims", "parameter_problems", "cost",
             "box", "ic_defaults", "time_problems", "breakdown_checks")
 
@@ -41,6 +41,8 @@ OptionalHooks = {
     "figure": "figure(result, p, out_dir) -> path | None: the run's figure, stamped",
     "run_options": "run_options(p) -> dict: extra keyword arguments of spf.integrator.run",
     "TIERS": "{tier: {case: overrides}}: the cases spf verify runs per tier",
+    "tiers": "tiers() -> the same as TIERS, built on demand: case lists kept outside the code "
+             "hash (its imports are not run code, harness/provenance.py)",
     "METRICS_VERSION": "int, bumped when metrics() gains rows",
     "tier_checks": "tier_checks(summaries) -> [Check]: checks across a tier's cases",
     "tier_markdown": "tier_markdown(summaries) -> str: tables for the report",

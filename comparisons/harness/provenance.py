@@ -8,7 +8,10 @@ made it. "The code" of a scene is:
 - ``comparisons/harness/runner.py``, which drives every run.
 Imports made only inside the scene's report hooks (``tier_checks``, ``tier_markdown``,
 ``tier_figure``, ``discussion``, ``claims``) are report code: they turn stored metrics into tables, so
-changing them re-judges stored runs without re-running them.
+changing them re-judges stored runs without re-running them. Imports inside its ``tiers()`` hook
+are case lists (comparisons/drag/cases.py): a case only chooses parameters, and every run
+records its parameters (a stored run is reused only when they match), so adding or changing a
+case re-runs only that case.
 
 The hash is SHA-256 over the files' paths (relative to the repository) and contents, in sorted
 order; it does not depend on git, so it also proves identity for an installed copy. Whether the
@@ -27,6 +30,8 @@ REPOSITORY = Path(__file__).resolve().parents[2]
 WHOLE_PACKAGES = ("spf", "reference")
 ALWAYS = ("comparisons/harness/runner.py",)
 REPORT_HOOKS = frozenset({"tier_checks", "tier_markdown", "tier_figure", "discussion", "claims"})
+CASE_LIST_HOOKS = frozenset({"tiers"})
+NOT_RUN_CODE = REPORT_HOOKS | CASE_LIST_HOOKS
 
 
 def _module_file(name):
@@ -46,12 +51,13 @@ def _module_file(name):
 
 
 def _imported_names(path, package):
-    """Module names imported by a source file, skipping the bodies of report hooks."""
+    """Module names imported by a source file, skipping the bodies of report and case-list
+    hooks."""
     tree = ast.parse(path.read_text(), filename=str(path))
     names = []
 
     def visit(node):
-        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.name in REPORT_HOOKS:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.name in NOT_RUN_CODE:
             return
         if isinstance(node, ast.Import):
             names.extend(alias.name for alias in node.names)

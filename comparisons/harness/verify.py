@@ -1,8 +1,10 @@
 """``spf verify``: run every case of a tier, judge it, write results.csv, summary.json and the
 report (report.md, report.html).
 
-Each scene lists its cases per tier in ``TIERS`` ({"quick": {case: overrides}, "full": ...});
-a scene without TIERS runs its defaults in the quick and full tiers.
+Each scene lists its cases per tier in ``TIERS`` ({"quick": {case: overrides}, "full": ...}), or
+returns them from a ``tiers()`` hook (the drag scenes: their case lists live outside the hashed
+run code, harness/provenance.py); a scene with neither runs its defaults in the quick and full
+tiers.
 
 Stored runs: with ``resume`` (or ``stored_only``) a finished case in the run folder is reused
 only when its recorded parameters AND the content hash of the code that made it
@@ -61,8 +63,16 @@ class Outcome:
     runs: list = field(default_factory=list)
 
 
+def scene_tiers(scene):
+    """{tier: {case: overrides}} from the scene's ``tiers()`` hook (case lists kept outside the
+    hashed run code) or its ``TIERS``; None when it has neither."""
+    if hasattr(scene, "tiers"):
+        return scene.tiers()
+    return getattr(scene, "TIERS", None)
+
+
 def cases(scene, tier):
-    tiers = getattr(scene, "TIERS", None)
+    tiers = scene_tiers(scene)
     if tiers is None:
         return {"default": {}} if tier in ("quick", "full") else {}
     return tiers.get(tier, {})

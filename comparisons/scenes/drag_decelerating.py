@@ -20,7 +20,6 @@ from reference import drag as drag_law
 from ..common import checks
 from ..common.parameters import parameter
 from ..drag import analysis
-from ..drag import cases
 from ..drag import run_checks
 from ..drag import setup
 
@@ -58,7 +57,7 @@ def table_rows(p):
 
     params = runs.resolved_parameters({"parameters": dataclasses.asdict(p)}, Params)
     if not decelerating_rows.paper_models([runs.Model(params, [])], Params,
-                                          tuple(cases.ABLATION_AXES)):
+                                          setup.ABLATION_OPTIONS):
         return []
     return decelerating_rows.table_rows_of(params)
 
@@ -164,8 +163,12 @@ def metrics(result, p):
     return rows
 
 
-TIERS = {"quick": {}, "full": cases.decelerating_full_cases(Params),
-         "ablation": cases.ablation_cases(cases.DECELERATING_CLAIM_MODELS, Params)}
+def tiers():
+    """{tier: {case: overrides}}: comparisons.drag.cases. A hook outside the run code (the code
+    hash leaves it out: the cases only choose parameters, which every run records)."""
+    from ..drag import cases
+
+    return cases.decelerating_tiers(Params)
 
 
 def tier_checks(summaries):

@@ -20,7 +20,6 @@ from spf.physics import Track
 from ..common import checks
 from ..common.parameters import parameter
 from ..drag import analysis
-from ..drag import cases
 from ..drag import run_checks
 from ..drag import runs
 from ..drag import setup
@@ -168,14 +167,12 @@ def discussion(summaries, rows):
     return fixed_discussion(summaries, rows)
 
 
-TIERS = {
-    # Quick: set 5's arithmetic model for 0.3 Mpc of travel (~0.6 Gyr): the drag must oppose
-    # the motion; the paper comparison rows are computed but this run claims none of them.
-    "quick": {"quick: Mach 1 arithmetic, 0.3 Mpc": {"travel_mpc": 0.3,
-                                                     "compare_with_paper": False}},
-    "full": cases.fixed_full_cases(Params),
-    "ablation": cases.ablation_cases(cases.FIXED_CLAIM_MODELS, Params),
-}
+def tiers():
+    """{tier: {case: overrides}}: comparisons.drag.cases. A hook outside the run code (the code
+    hash leaves it out: the cases only choose parameters, which every run records)."""
+    from ..drag import cases
+
+    return cases.fixed_tiers(Params)
 
 
 def claims(summaries, rows):
