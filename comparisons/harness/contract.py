@@ -9,9 +9,10 @@ from typing import Any, Protocol, runtime_checkable
 
 REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
             "metrics")
-OPTIONAL = ("figure", "run_options", "TIERS", "tiers", "METRICS_VERSION", "tier_checks", "tier_markdown",
-            "tier_figure", "case_is_judged", "discussion", "claims", "parameter_problems", "cost",
-            "box", "ic_defaults", "time_problems", "breakdown_checks")
+OPTIONAL = ("figure", "run_options", "TIERS", "tiers", "METRICS_VERSION", "tier_checks",
+            "tier_markdown", "tier_figure", "case_is_judged", "discussion", "claims",
+            "parameter_problems", "cost", "box", "ic_defaults", "time_problems",
+            "breakdown_checks")
 
 
 @runtime_checkable
