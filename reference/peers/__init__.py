@@ -1,8 +1,9 @@
 """Peer outputs: what another SPH code gives on spf's own initial conditions (README.md here).
 
-SWIFT 2026.04 snapshots, minimal SPH and SPHENIX, of spf's Sod (resolution 32) and Sedov (32^3)
-initial conditions, and the peer values the README tabulates at resolution 64 (where only the
-numbers, not the snapshots, are kept). ``load`` reads a snapshot in either naming convention
+SWIFT 2026.04 snapshots, minimal SPH and SPHENIX, of spf's Sod (resolutions 32 and 64) and Sedov
+(16^3 and 32^3) initial conditions, and the peer values the README tabulates where only the
+numbers, not the snapshots, are kept (Sedov 64^3: its files exceed the ~5 MB a tracked file
+may take). ``load`` reads a snapshot in either naming convention
 (SWIFT's plural ``Densities``, ``Pressures``, ... or GADGET's singular ``Density``, ...).
 Like every reference, it imports nothing from spf.
 """
@@ -16,15 +17,27 @@ FOLDER = Path(__file__).resolve().parent
 SCHEMES = {"minimal": "swift", "sphenix": "swift-sphenix"}
 SOURCE = ("SWIFT 2026.04 (git v2026.04-57-g8a8f0d79) from spf's own initial conditions, "
           "reference/peers/README.md")
-SNAPSHOTS = {("sod", 32): "sod_res32_t0.2.hdf5", ("sedov", 32): "sedov_res32_t0.05.hdf5"}
+SNAPSHOTS = {("sod", 32): "sod_res32_t0.2.hdf5", ("sod", 64): "sod_res64_t0.2.hdf5",
+             ("sedov", 16): "sedov_res16_t0.05.hdf5", ("sedov", 32): "sedov_res32_t0.05.hdf5"}
 # The initial particles SWIFT ran from: spf's own snapshot_0000 of `spf run sod --set
-# resolution=32` and `spf run sedov --set resolution=32` (README.md), kept here so that spf is
+# resolution=N` and `spf run sedov --set resolution=N` (README.md), kept here so that spf is
 # judged on the very same particles whatever its glass code becomes.
-INITIAL = {("sod", 32): "initial/sod_res32_t0.hdf5", ("sedov", 32): "initial/sedov_res32_t0.hdf5"}
+INITIAL = {("sod", 32): "initial/sod_res32_t0.hdf5", ("sod", 64): "initial/sod_res64_t0.hdf5",
+           ("sedov", 16): "initial/sedov_res16_t0.hdf5", ("sedov", 32): "initial/sedov_res32_t0.hdf5"}
 # Measured by the same L1 (per particle, 0.6 < x < 1.5, exact Riemann solution) on the same
-# particles, at resolution 64 (README.md table; the snapshots are not kept).
+# particles, at resolution 64 (README.md table, rounded; the snapshots, kept since, reproduce
+# them: tests/test_reference_peers.py).
 SOD_L1_64 = {"minimal": {"density": 0.0133, "velocity": 0.0368, "pressure": 0.0162},
              "sphenix": {"density": 0.0142, "velocity": 0.0409, "pressure": 0.0162}}
+# The runs whose files are not kept (README.md, "not kept": over the ~5 MB a tracked file may
+# take), on spf's own particles at spf b85bc54, scored by the scenes' own functions. Sedov 64^3: binned peak radius / R, binned peak density, L1 per
+# particle in 0.2 < r/R < 1.2, |E_end/E_0 - 1| (keys as comparisons.scenes.sedov.blast's).
+SEDOV_64 = {"minimal": {"peak radius": 0.964, "peak density": 2.84, "L1 density": 0.382,
+                        "L1 radial velocity": 0.416, "L1 pressure": 1.07,
+                        "energy change": 3.7e-4},
+            "sphenix": {"peak radius": 0.993, "peak density": 2.52, "L1 density": 0.393,
+                        "L1 radial velocity": 0.349, "L1 pressure": 0.605,
+                        "energy change": 1.2e-3}}
 
 FIELD_NAMES = {  # ours: (SWIFT's, GADGET's)
     "position": ("Coordinates", "Coordinates"), "velocity": ("Velocities", "Velocities"),
