@@ -22,10 +22,19 @@ from reference import peers
 # The README prints three significant figures; 1 % covers its rounding (issue 13).
 README_RELATIVE_TOLERANCE = 0.01
 # reference/peers/README.md, "Measured on the same particles" (L1 per particle, 0.6 < x < 1.5).
-README_SOD_L1 = {"minimal": {"density": 0.0222, "velocity": 0.0553, "pressure": 0.0251},
-                 "sphenix": {"density": 0.0232, "velocity": 0.0579, "pressure": 0.0254}}
-# reference/peers/README.md, Sedov at 32^3: peak radius / R, binned peak, |energy change|.
-README_SEDOV = {"minimal": (0.935, 2.35, 5.1e-4), "sphenix": (0.964, 1.95, 3.6e-4)}
+README_SOD_L1 = {
+    ("minimal", 32): {"density": 0.0222, "velocity": 0.0553, "pressure": 0.0251},
+    ("sphenix", 32): {"density": 0.0232, "velocity": 0.0579, "pressure": 0.0254},
+    ("minimal", 64): {"density": 0.0133, "velocity": 0.0368, "pressure": 0.0162},
+    ("sphenix", 64): {"density": 0.0142, "velocity": 0.0409, "pressure": 0.0162}}
+# reference/peers/README.md, Sedov: peak radius / R, binned peak, |energy change| (two figures:
+# README_ENERGY_RELATIVE_TOLERANCE covers their rounding).
+README_SEDOV = {("minimal", 16): (0.907, 1.56, 1.2e-3), ("sphenix", 16): (0.935, 1.44, 2.6e-3),
+                ("minimal", 32): (0.935, 2.35, 5.1e-4), ("sphenix", 32): (0.964, 1.95, 3.6e-4)}
+README_ENERGY_RELATIVE_TOLERANCE = 0.05
+# The SWIFT revision each resolution's files carry (reference/peers/README.md)
+SWIFT_REVISION = {32: "v2026.04-57-g8a8f0d79-dirty", 16: "v2026.04-57-g8a8f0d79",
+                  64: "v2026.04-57-g8a8f0d79"}
 SOD_L1_ROWS = {f: f"L1 {f} in 0.6 < x < 1.5" for f in ("density", "velocity", "pressure")}
 # float32 fields written and read back, and split or rescaled copies: the same L1 to 1e-6.
 SAME_STATE_RELATIVE = 1e-6
@@ -41,35 +50,39 @@ def _score(argv, capsys):
     return code, captured.out, captured.err
 
 
-@pytest.mark.parametrize("scheme", list(peers.SCHEMES))
-def test_spf_score_reports_the_swift_sod_l1_of_the_readme(tmp_path, capsys, scheme):
-    snapshot = peers.path("sod", 32, scheme)
+@pytest.mark.parametrize("scheme, resolution", list(README_SOD_L1))
+def test_spf_score_reports_the_swift_sod_l1_of_the_readme(tmp_path, capsys, scheme, resolution):
+    snapshot = peers.path("sod", resolution, scheme)
     code, out, err = _score([snapshot, "--scene", "sod", "--out", tmp_path / "s"], capsys)
     assert code in (0, 1), err  # verdicts, not an input error
-    assert "SWIFT 2026.04" in out and "resolution 32" in out
+    assert "SWIFT 2026.04" in out and f"resolution {resolution}" in out
     summary = json.loads((tmp_path / "s" / "metrics.json").read_text())
     rows = _rows(summary)
     for field, name in SOD_L1_ROWS.items():
-        assert rows[name]["measured"] == pytest.approx(README_SOD_L1[scheme][field],
+        assert rows[name]["measured"] == pytest.approx(README_SOD_L1[scheme, resolution][field],
                                                        rel=README_RELATIVE_TOLERANCE)
         assert f"{name}:" in out and rows[name]["passed"] in (True, False)
     assert summary["code"] == {"name": "SWIFT", "version": "2026.04",
-                               "revision": "v2026.04-57-g8a8f0d79-dirty", "source": "the file"}
+                               "revision": SWIFT_REVISION[resolution], "source": "the file"}
     table = pd.read_csv(tmp_path / "s" / "results.csv")
     assert list(table["check"]) == [r["check"] for r in summary["checks"]]
     assert (tmp_path / "s" / "sod.png").stat().st_size > 0
 
 
-@pytest.mark.parametrize("scheme", list(peers.SCHEMES))
-def test_spf_score_reports_the_swift_sedov_blast_of_the_readme(tmp_path, capsys, scheme):
-    code, _, err = _score([peers.path("sedov", 32, scheme), "--scene", "sedov", "--initial",
-                           peers.initial_path("sedov", 32), "--out", tmp_path / "s"], capsys)
+@pytest.mark.parametrize("scheme, resolution", list(README_SEDOV))
+def test_spf_score_reports_the_swift_sedov_blast_of_the_readme(tmp_path, capsys, scheme,
+                                                               resolution):
+    code, _, err = _score([peers.path("sedov", resolution, scheme), "--scene", "sedov",
+                           "--initial", peers.initial_path("sedov", resolution), "--out",
+                           tmp_path / "s"], capsys)
     assert code in (0, 1), err
     rows = _rows(json.loads((tmp_path / "s" / "metrics.json").read_text()))
-    measured = (rows["shock radius r_peak/R"]["measured"],
-                rows["binned peak density vs SWIFT at 32"]["measured"],
-                rows["total energy drift"]["measured"])
-    assert measured == pytest.approx(README_SEDOV[scheme], rel=README_RELATIVE_TOLERANCE)
+    radius, peak, energy = README_SEDOV[scheme, resolution]
+    assert (rows["shock radius r_peak/R"]["measured"],
+            rows[f"binned peak density vs SWIFT at {resolution}"]["measured"]) == pytest.approx(
+        (radius, peak), rel=README_RELATIVE_TOLERANCE)
+    assert rows["total energy drift"]["measured"] == pytest.approx(
+        energy, rel=README_ENERGY_RELATIVE_TOLERANCE)
 
 
 def test_the_code_name_can_be_given(tmp_path, capsys):
@@ -222,7 +235,7 @@ def test_a_file_without_pressures_gets_them_from_the_equation_of_state(tmp_path)
     assert any("P = (gamma - 1) rho u" in note for note in summary["notes"])
     # SWIFT minimal's pressure is (gamma - 1) rho u: the same L1 to float32 precision
     assert _rows(summary)[SOD_L1_ROWS["pressure"]]["measured"] == pytest.approx(
-        README_SOD_L1["minimal"]["pressure"], rel=README_RELATIVE_TOLERANCE)
+        README_SOD_L1["minimal", 32]["pressure"], rel=README_RELATIVE_TOLERANCE)
 
 
 def test_scene_smoothing_length_holds_n_sph_neighbours_at_the_density():
@@ -266,7 +279,7 @@ def test_a_phantom_dump_scores_through_sarracen(tmp_path, capsys):
     assert "Phantom (written by sarracen)" in out
     rows = _rows(json.loads((tmp_path / "s" / "metrics.json").read_text()))
     for field, name in SOD_L1_ROWS.items():
-        assert rows[name]["measured"] == pytest.approx(README_SOD_L1["minimal"][field],
+        assert rows[name]["measured"] == pytest.approx(README_SOD_L1["minimal", 32][field],
                                                        rel=README_RELATIVE_TOLERANCE)
 
 
