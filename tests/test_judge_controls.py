@@ -31,12 +31,13 @@ def _judged(checks):
 
 
 @pytest.mark.parametrize("scheme", list(peers.SCHEMES))
-@pytest.mark.parametrize("problem", ["sod", "sedov"])
-def test_swift_passes_every_check_it_is_scored_on(problem, scheme):
-    """SWIFT minimal and SPHENIX at resolution 32: every judged row passes (the rows of spf's
-    own scheme, round-off momentum under one global step, are not judged for another code)."""
-    initial = peers.initial_path(problem, 32) if problem == "sedov" else None
-    _, _, _, checks, _ = score_snapshots(problem, [peers.path(problem, 32, scheme)],
+@pytest.mark.parametrize("problem, resolution", sorted(peers.SNAPSHOTS))
+def test_swift_passes_every_check_it_is_scored_on(problem, resolution, scheme):
+    """SWIFT minimal and SPHENIX at every resolution with a peer: every judged row passes (the
+    rows of spf's own scheme, round-off momentum under one global step, are not judged for
+    another code)."""
+    initial = peers.initial_path(problem, resolution) if problem == "sedov" else None
+    _, _, _, checks, _ = score_snapshots(problem, [peers.path(problem, resolution, scheme)],
                                          initial=initial)
     judged = _judged(checks)
     assert len(judged) >= 5
@@ -131,8 +132,11 @@ def test_the_simple_cubic_lattice_long_enough_to_grow_is_a_negative_control():
         assert not (p.initial == "fcc" and soundwave.negative_control(p))
 
 
-def test_sedov_floor_ratio_of_the_positive_controls_is_below_the_ceiling():
-    """The ceiling's basis: SWIFT minimal and SPHENIX on spf's particles at 32^3."""
-    for scheme, values in sedov.peer_blast(32).items():
+@pytest.mark.parametrize("resolution", sorted(n for scene, n in peers.SNAPSHOTS
+                                               if scene == "sedov"))
+def test_sedov_floor_ratio_of_the_positive_controls_is_below_the_ceiling(resolution):
+    """The ceiling's basis: SWIFT minimal and SPHENIX on spf's particles (32^3 set it; 16^3 is
+    a control it was not set on); a ratio below 1 would be a floor that SPH beats."""
+    for scheme, values in sedov.peer_blast(resolution).items():
         ratio = values["L1 density"] / values["floor"]
         assert 1.0 < ratio <= sedov.FLOOR_RATIO_CEILING, (scheme, ratio)

@@ -484,12 +484,14 @@ def claims(summaries, rows):
                                              f"within {OCTANT_SPREAD_TOLERANCE:g}"))
     equivalence = select(rows, check="L1 density: peer configuration against SWIFT minimal")
     if equivalence:
-        row = equivalence[0]
         out.append(from_rows(
-            VERIFICATION, "Sedov, 32^3: SWIFT's equations in spf give SWIFT minimal's density "
-            "L1 on the same particles", equivalence, NAME,
-            reference=f"SWIFT minimal {row['expected']:.4g} (within 2x the seed scatter)",
-            measured=f"{row['measured']:.4g} ({row['measured'] / row['expected']:.3f}x)"))
+            VERIFICATION, "Sedov: SWIFT's equations in spf give SWIFT minimal's density L1 on "
+            "the same particles", equivalence, NAME,
+            reference="SWIFT minimal " + ", ".join(f"{r['expected']:.4g} ({r['case']})"
+                                                   for r in equivalence)
+            + " (within 2x the seed scatter)",
+            measured=", ".join(f"{r['measured']:.4g} ({r['measured'] / r['expected']:.3f}x)"
+                               for r in equivalence)))
     for s in summaries:
         case = s["case"]
         ranking = select(rows, case=case, contains="spf / SWIFT minimal")
@@ -541,7 +543,9 @@ TIERS = {
     "quick": {"res32": {"resolution": 32, "initial_particles": "peer"},
               "res32 peer configuration": {"resolution": 32, "initial_particles": "peer",
                                            **PEER_CONFIGURATION}},
-    "full": {"res16": {"resolution": 16},
+    "full": {"res16": {"resolution": 16, "initial_particles": "peer"},
+             "res16 peer configuration": {"resolution": 16, "initial_particles": "peer",
+                                          **PEER_CONFIGURATION},
              "res32": {"resolution": 32, "initial_particles": "peer"},
              "res32 peer configuration": {"resolution": 32, "initial_particles": "peer",
                                           **PEER_CONFIGURATION},

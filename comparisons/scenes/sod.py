@@ -610,21 +610,22 @@ def tier_figure(summaries, out_dir):
 
 
 PEER_32 = {"resolution": 32, "initial_particles": "peer"}
+PEER_64 = {"resolution": 64, "initial_particles": "peer"}
 TIERS = {
     "stress": stress.sweep_cases(SYMMETRISATIONS, base={"resolution": 32}),
     # the quick cases run from the particles SWIFT ran from: hydra's equations (features, and
     # the ranking against SWIFT) and the peer configuration (its equivalence with SWIFT)
     "quick": {"res32": PEER_32,
               "res32 peer configuration": {**PEER_32, **PEER_CONFIGURATION}},
-    # the convergence family (glass seed 0: 32, 64, 128), the seed scatter at 32 (seeds 1, 2),
-    # and the peer configuration at 32 and 64 (the tabulated SWIFT values at 64 are on spf's
-    # glass seed 0 particles, reference/peers/README.md)
+    # the convergence family (glass seed 0: 32, 64, 128; at 32 and 64 the very particles SWIFT
+    # ran from, which are glass seed 0's), the seed scatter at 32 (seeds 1, 2), and the peer
+    # configuration at 32 and 64 on SWIFT's particles
     "full": {"res32": PEER_32,
              "res32 peer configuration": {**PEER_32, **PEER_CONFIGURATION},
              "res32 seed=1": {"resolution": 32, "glass_seed": 1},
              "res32 seed=2": {"resolution": 32, "glass_seed": 2},
-             "res64": {"resolution": 64},
-             "res64 peer configuration": {"resolution": 64, **PEER_CONFIGURATION},
+             "res64": PEER_64,
+             "res64 peer configuration": {**PEER_64, **PEER_CONFIGURATION},
              "res128": {"resolution": 128}},  # 128: 589,824 particles, SWIFT's default
 }
 
