@@ -51,7 +51,7 @@ def test_build_sets_spf_beside_the_peers_with_ratio_and_closeness():
 def test_no_section_without_an_spf_case_at_the_peer_resolution():
     sphenix = dict(cross_code.peer_scores("sod", 32))["SWIFT SPHENIX"]
     runs, rows = _as_spf_case(sphenix)
-    runs[0]["parameters"]["resolution"] = 64
+    runs[0]["parameters"]["resolution"] = 128  # no peer snapshot kept at 128
     assert cross_code.build(runs, rows) == []
     assert cross_code.markdown([]) == ""
 
