@@ -144,8 +144,10 @@ def test_decelerating_realisations_enter_the_tables_once_with_their_scatter():
     table2 = next(r for r in x1 if "Table 2" in r.check)
     assert table2.measured == pytest.approx(0.20)
     scatter = 0.1  # deviations -0.1, 0, +0.1 over 2 degrees of freedom
-    assert table2.tolerance == pytest.approx(np.hypot(0.01, np.hypot(0.001, scatter * 0.2
-                                                                       / np.sqrt(3))))
+    paper_scatter = decelerating_rows.PAPER_SCATTER["R_eff [Mpc]"] * table2.expected
+    assert table2.tolerance == pytest.approx(np.sqrt(0.01 ** 2 + 0.001 ** 2
+                                                     + (scatter * 0.2 / np.sqrt(3)) ** 2
+                                                     + paper_scatter ** 2))
     assert "read as +- 0.01 Mpc" in table2.reference  # the one Table 2 convention
 
 

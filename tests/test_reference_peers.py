@@ -42,7 +42,7 @@ def test_every_kept_peer_has_both_schemes_its_initial_particles_and_readme_value
 
 @pytest.mark.parametrize("scheme, resolution", list(SOD))
 def test_sod_peer_l1_matches_the_readme(scheme, resolution):
-    values, _ = sod.peer_l1(resolution)
+    values, _, _ = sod.peer_l1(resolution)
     measured = tuple(values[scheme][field] for field in sod.FIELDS)
     assert measured == pytest.approx(SOD[scheme, resolution], rel=README_RELATIVE_TOLERANCE)
 
@@ -51,7 +51,7 @@ def test_sod_peer_l1_matches_the_readme(scheme, resolution):
 def test_the_tabulated_sod_64_values_are_the_snapshots(scheme):
     # peers.SOD_L1_64 (the README's rounded values, still used for Sod 128's spread) against
     # the snapshots kept since
-    values, _ = sod.peer_l1(64)
+    values, _, _ = sod.peer_l1(64)
     assert values[scheme] == pytest.approx(peers.SOD_L1_64[scheme], rel=README_RELATIVE_TOLERANCE)
 
 

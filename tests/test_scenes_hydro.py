@@ -34,8 +34,13 @@ def failures(checks, exclude=()):
 
 @pytest.mark.parametrize("case", list(soundwave.TIERS["quick"]))
 def test_soundwave_quick_case_passes(case):
+    """Every case passes but the negative control, the simple cubic lattice, which must fail
+    its transverse-velocity row (its unstable mode)."""
     checks, _ = run("soundwave", quick_case(soundwave, case))
-    assert not failures(checks)
+    if "(control)" in case:
+        assert not checks["rms transverse velocity / (c_s A)"].passed
+    else:
+        assert not failures(checks)
 
 
 @pytest.mark.parametrize("case", list(sod.TIERS["quick"]))

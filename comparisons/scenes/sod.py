@@ -261,6 +261,8 @@ def is_peer_configuration(p):
 def level_crossing(x, values, level, lower, upper, bin_width):
     """Where the binned profile of ``values`` crosses ``level`` once between lower and upper
     (linear between bin centres); NaN when it crosses none or several times."""
+    if upper - lower < 2.0 * bin_width:  # no room for a crossing (a run too short)
+        return float("nan")
     edges = np.arange(lower, upper + 1e-12, bin_width)
     centres, mean, _, _ = binned_profile(x, values, edges)
     good = np.isfinite(mean)
