@@ -482,8 +482,9 @@ def test_sedov_with_individual_steps_agrees_with_the_global_step():
         <= global_checks[radius].tolerance
     spread = sedov.peer_blast(32)
     for row, key in (("binned peak density vs SWIFT at 16", "peak density"),
-                     *((f"L1 {f} in {sedov.SHELL[0]} < r/R < {sedov.SHELL[1]}", f"L1 {f}")
-                       for f in sedov.FIELDS)):
+                     # judged against the 16^3 peer snapshots (reference/peers), hence the suffix
+                     *((f"L1 {f} in {sedov.SHELL[0]} < r/R < {sedov.SHELL[1]} vs SWIFT at 16",
+                        f"L1 {f}") for f in sedov.FIELDS)):
         s = abs(spread["sphenix"][key] / spread["minimal"][key] - 1.0)
         assert checks[row].measured == pytest.approx(global_checks[row].measured, rel=s), row
     # the energy error no worse than the global step's by more than that spread

@@ -10,6 +10,7 @@ import functools
 
 import pytest
 
+from comparisons.common.profiles import convergence_order
 from comparisons.scenes import sedov, sod, soundwave
 from comparisons.harness.runner import run_scene
 from spf.symmetrisation import SYMMETRISATIONS
@@ -65,6 +66,22 @@ def test_sedov_quick_case_passes_against_swift_on_the_same_particles():
     checks, _ = run("sedov", quick_case(sedov, "res32"))
     assert not failures(checks)
     assert sum(name.endswith("vs SWIFT at 32") for name in checks) == 6
+
+
+def test_sedov_l1_order_reads_each_resolution_whether_judged_against_a_peer_or_not():
+    # 16^3 and 32^3 have peer snapshots (their rows end "vs SWIFT at N"), 64^3 has none
+    shell = f"in {sedov.SHELL[0]} < r/R < {sedov.SHELL[1]}"
+    l1 = {16: 0.46, 32: 0.41, 64: 0.28}
+    summaries = [{"case": f"res{n}", "overrides": {"resolution": n},
+                  "checks": [{"check": f"L1 {f} {shell}" + ("" if n == 64 else f" vs SWIFT at {n}"),
+                              "measured": l1[n]} for f in sedov.FIELDS]}
+                 for n in l1]
+    resolutions = {f"res{n}": n for n in l1}
+    assert sedov.shell_l1(summaries, "density", resolutions) == {f"res{n}": l1[n] for n in l1}
+    rows = {r.check: r for r in sedov.tier_checks(summaries)}
+    for field in sedov.FIELDS:
+        assert rows[f"L1 {field} order 16->32->64"].measured == pytest.approx(
+            convergence_order([16, 32, 64], [l1[16], l1[32], l1[64]]))
 
 
 @pytest.mark.parametrize("symmetrisation", list(SYMMETRISATIONS))

@@ -382,6 +382,18 @@ def case_is_judged(overrides):
 breakdown_checks = stress.breakdown_rows
 
 
+def shell_l1(summaries, field, resolutions):
+    """{case: L1 of a field in the shell} across run summaries ({case: resolution} given),
+    whether a case's row is judged against a peer (named "... vs SWIFT at N", where a peer
+    snapshot is kept) or is a measured value (no peer at that resolution)."""
+    name = f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}"
+    values = {}
+    for summary in summaries:
+        for check in (name, f"{name} vs SWIFT at {resolutions[summary['case']]}"):
+            values.update(measured_values([summary], check))
+    return values
+
+
 def tier_checks(summaries):
     """L1 convergence order of each field over the tier's resolutions (issue 3: 16, 32, 64);
     in the stress tier, the Courant sweep's checks (comparisons.common.stress)."""
@@ -395,7 +407,7 @@ def tier_checks(summaries):
         return rows
     ladder = "->".join(str(n) for n in sorted(set(resolutions.values())))
     for field in FIELDS:
-        values = measured_values(summaries, f"L1 {field} in {SHELL[0]} < r/R < {SHELL[1]}")
+        values = shell_l1(summaries, field, resolutions)
         cases = sorted(values, key=resolutions.get)
         order = convergence_order([resolutions[c] for c in cases], [values[c] for c in cases])
         rows.append(checks.lower_bound(f"L1 {field} order {ladder}", order, MINIMUM_L1_ORDER,
