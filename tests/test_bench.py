@@ -41,6 +41,13 @@ def test_panel_sums_rows_and_takes_relative_errors_and_deficits():
     assert bench_figures.panel_value(Panel("rel", ("drag",), relative=True), metrics) == 0.25
     deficit = Panel("deficit", ("peak density*",), offset=4.0, scale=4.0)
     assert bench_figures.panel_value(deficit, metrics) == 0.25
+    # "*...*": the first row containing it (Sedov's peer-judged "binned peak density vs SWIFT
+    # at 16" before its ratio row, and the plain "peak density" where no peer is kept)
+    within = Panel("deficit", ("*peak density*",), offset=4.0, scale=4.0)
+    judged = {"binned peak density vs SWIFT at 16": (2.0, 1.5),
+              "binned peak density: spf / SWIFT minimal": (1.1, float("nan"))}
+    assert bench_figures.panel_value(within, judged) == 0.5
+    assert bench_figures.panel_value(within, metrics) == 0.25
     assert math.isnan(bench_figures.panel_value(Panel("missing", ("a", "c")), metrics))
     templated = Panel("tree", ("theta = {thetas[0]:g}",))
     assert bench_figures.panel_value(templated, {"theta = 0.5": (2.0, 0.0)},
@@ -84,7 +91,8 @@ def test_peers_readme_parser_reads_the_tabulated_values(tmp_path):
     readme = tmp_path / "README.md"
     readme.write_text("| SWIFT minimal, Sod 32 | 0.0222 | 0.0553 | 0.0251 | +1.3e-3 |\n"
                       "| SWIFT SPHENIX, Sod 32 | 0.9 | 0.9 | 0.9 | 0 |\n"
-                      "Sedov at 32^3 (radius; peak;\nenergy): SWIFT minimal 0.935, 2.35, +5e-4;\n")
+                      "| SWIFT minimal, Sedov 32^3 | 0.935 | 2.35 | 0.444 | +5.1e-4 | - |\n"
+                      "| SWIFT SPHENIX, Sedov 32^3 | 0.9 | 0.9 | 0.9 | 0 | - |\n")
     (label, sod_values), = bench_figures.swift_readme("sod", readme)
     assert "32" in label
     assert sod_values["L1 velocity in 0.6 < x < 1.5"][0] == 0.0553
@@ -93,6 +101,8 @@ def test_peers_readme_parser_reads_the_tabulated_values(tmp_path):
     # The committed README: SWIFT minimal's Sod L1 at both resolutions it lists.
     labels = [label for label, _ in bench_figures.swift_readme("sod")]
     assert any(" 32 " in f" {x} " for x in labels) and any(" 64 " in f" {x} " for x in labels)
+    labels = [label for label, _ in bench_figures.swift_readme("sedov")]
+    assert [x.split()[1] for x in labels] == ["16^3", "32^3", "64^3"]
 
 
 def test_swift_points_come_from_the_side_by_side_records(tmp_path):

@@ -7,6 +7,7 @@ import pytest
 
 from comparisons.harness import cross_code, report
 from comparisons.harness.claims import VERIFICATION, Claim
+from reference import peers
 
 # reference/peers/README.md (3 significant figures; 1 % covers the rounding)
 README_RELATIVE_TOLERANCE = 0.01
@@ -51,7 +52,8 @@ def test_build_sets_spf_beside_the_peers_with_ratio_and_closeness():
 def test_no_section_without_an_spf_case_at_the_peer_resolution():
     sphenix = dict(cross_code.peer_scores("sod", 32))["SWIFT SPHENIX"]
     runs, rows = _as_spf_case(sphenix)
-    runs[0]["parameters"]["resolution"] = 64
+    runs[0]["parameters"]["resolution"] = 128  # no peer snapshot kept at 128 (reference/peers)
+    assert peers.path("sod", 128) is None
     assert cross_code.build(runs, rows) == []
     assert cross_code.markdown([]) == ""
 

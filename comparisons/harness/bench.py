@@ -86,8 +86,10 @@ SWEEPS = (
           warm_up={"t_end": 0.002}, swift="sod"),
     Sweep("sedov", "resolution", (16, 32, 64), (16,), {**N_SPH, **COURANT},
           {"n_sph": (32,), **COURANT},
-          (Panel(f"L1 density in {SEDOV_SHELL}", (f"L1 density in {SEDOV_SHELL}",)),
-           Panel("1 - binned peak density / 4", ("peak density*",),
+          # the first row of each name: judged against the peer ("... vs SWIFT at N") at the
+          # resolutions with a peer snapshot, measured only at the others
+          (Panel(f"L1 density in {SEDOV_SHELL}", (f"L1 density in {SEDOV_SHELL}*",)),
+           Panel("1 - binned peak density / 4", ("*peak density*",),
                  offset=sedov.PEAK_DENSITY_EXACT, scale=sedov.PEAK_DENSITY_EXACT)),
           warm_up={"t_end": 0.0005}, swift="sedov"),
     Sweep("soundwave", "resolution", (16, 32, 64), (16,), {"n_sph": (33, 81), **COURANT},

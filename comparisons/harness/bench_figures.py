@@ -41,7 +41,10 @@ def panel_value(panel, metrics, params=None):
     total = 0.0
     for pattern in panel.rows:
         name = pattern.format(**(params or {})) if "{" in pattern else pattern
-        if name.endswith("*"):
+        if name.startswith("*") and name.endswith("*"):  # the first row containing it
+            matches = [k for k in metrics if name[1:-1] in k]
+            name = matches[0] if matches else None
+        elif name.endswith("*"):  # the first row starting with it
             matches = [k for k in metrics if k.startswith(name[:-1])]
             name = matches[0] if matches else None
         if name not in metrics:
@@ -113,7 +116,7 @@ def swift_readme(scene, readme=PEERS_README):
                         {n: (float(v), float("nan")) for n, v in zip(SOD_L1, values)}))
     elif scene == "sedov":
         for resolution, radius, peak in re.findall(
-                r"Sedov at (\d+)\^3[^:]*:\s*SWIFT minimal ([\d.]+), ([\d.]+)", text):
+                r"\|\s*SWIFT minimal, Sedov (\d+)\^3[^|]*\|\s*([\d.]+)\s*\|\s*([\d.]+)", text):
             out.append((f"SWIFT {resolution}^3 (peers README)",
                         {"shock radius r_peak/R": (float(radius), float("nan")),
                          "peak density": (float(peak), float("nan"))}))
