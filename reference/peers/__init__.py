@@ -30,11 +30,12 @@ INITIAL = {("sod", 32): "initial/sod_res32_t0.hdf5", ("sod", 64): "initial/sod_r
 SOD_L1_64 = {"minimal": {"density": 0.0133, "velocity": 0.0368, "pressure": 0.0162},
              "sphenix": {"density": 0.0142, "velocity": 0.0409, "pressure": 0.0162}}
 # The runs whose files are not kept (README.md, "not kept": over the ~5 MB a tracked file may
-# take), on spf's own particles at spf b85bc54, scored by the scenes' own functions. Sod 128
-# (SWIFT minimal only): L1 as SOD_L1_64's. Sedov 64^3: binned peak radius / R, binned peak
+# take), on spf's own particles at spf b85bc54, scored by the scenes' own functions. Sod 128:
+# L1 as SOD_L1_64's. Sedov 64^3: binned peak radius / R, binned peak
 # density, L1 per particle in 0.2 < r/R < 1.2, |E_end/E_0 - 1| (keys as
 # comparisons.scenes.sedov.blast's).
-SOD_L1_128 = {"minimal": {"density": 0.00828, "velocity": 0.0264, "pressure": 0.0106}}
+SOD_L1_128 = {"minimal": {"density": 0.00828, "velocity": 0.0264, "pressure": 0.0106},
+              "sphenix": {"density": 0.00908, "velocity": 0.0324, "pressure": 0.0107}}
 SEDOV_64 = {"minimal": {"peak radius": 0.964, "peak density": 2.84, "L1 density": 0.382,
                         "L1 radial velocity": 0.416, "L1 pressure": 1.07,
                         "energy change": 3.7e-4},
