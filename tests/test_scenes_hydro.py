@@ -8,6 +8,7 @@ import functools
 
 import pytest
 
+from comparisons.common.profiles import convergence_order
 from comparisons.scenes import sedov, sod, soundwave
 from comparisons.harness.runner import run_scene
 from spf.symmetrisation import SYMMETRISATIONS
@@ -61,6 +62,28 @@ def test_sedov_quick_cases_pass(case):
     assert not failures(checks)
     assert checks["L1 density / its smoothing floor"].judged
     assert sum(name.endswith("spf / SWIFT minimal") for name in checks) == 6
+
+
+def test_sedov_l1_orders_are_measured_over_the_ladder_with_the_floors_beside_them():
+    """The orders of spf's density L1 and of its smoothing floor over 16, 32, 64 (info rows:
+    the judged convergence statement is each case's L1 / floor); the peer configuration is no
+    step of the ladder."""
+    shell = f"in {sedov.SHELL[0]} < r/R < {sedov.SHELL[1]}"
+    l1 = {16: 0.46, 32: 0.41, 64: 0.28}
+    floor = {16: 0.43, 32: 0.37, 64: 0.26}
+    summaries = [{"case": f"res{n}", "overrides": {"resolution": n},
+                  "checks": [{"check": f"L1 density {shell}", "measured": l1[n]},
+                             {"check": "L1 density smoothing floor", "measured": floor[n]}]}
+                 for n in l1]
+    summaries.append({"case": "res32 peer configuration",
+                      "overrides": {"resolution": 32, **sod.PEER_CONFIGURATION},
+                      "checks": [{"check": f"L1 density {shell}", "measured": 9.0}]})
+    rows = {r.check: r for r in sedov.tier_checks(summaries)}
+    assert rows["L1 density order 16->32->64"].measured == pytest.approx(
+        convergence_order([16, 32, 64], [l1[16], l1[32], l1[64]]))
+    assert rows["smoothing floor order 16->32->64"].measured == pytest.approx(
+        convergence_order([16, 32, 64], [floor[16], floor[32], floor[64]]))
+    assert not any(r.judged for r in rows.values())
 
 
 @pytest.mark.parametrize("symmetrisation", list(SYMMETRISATIONS))

@@ -22,9 +22,9 @@ Metrics (SPHENIX, Borrow et al. 2022 sec. 5.1), judged in layers (docs/judge.md)
 (d) hydra against SWIFT: the ratio of spf's L1 to SWIFT minimal's per field, a ranking (info),
     never an allowance.
 The peers are SWIFT minimal and SPHENIX run from spf's own initial particles (reference/peers):
-at resolution 32 both are scored here from their snapshots by the same functions that measure
-spf; at 64 their values are the ones reference/peers/README.md tabulates; at 128 only SWIFT
-minimal on its own glass is known, a ranking on other particles.
+at 32 and 64 both are scored here from their snapshots by the same functions that measure
+spf; at 128 their values are the ones reference/peers/README.md tabulates (the snapshots are
+too large to keep), on spf's glass seed 0 particles.
 """
 
 import functools
@@ -62,10 +62,6 @@ BOX = (2.0, 0.5, 0.5)
 WINDOW = (0.6, 1.5)  # SPHENIX's window: free of the mirrored interface's waves up to t = 0.2
 FEATURE_HALF_WIDTH = 0.05  # SPHENIX (Borrow et al. 2022 sec. 5.1): +-0.05 around each wave
 
-# SWIFT minimal SPH at 128 on SWIFT's own glass (not spf's particles), L1 per particle in the
-# window at t = 0.2 (measured for spf's first Sod scene); a ranking on other particles only.
-SWIFT_L1_128 = {"density": 0.0084, "velocity": 0.0229, "pressure": 0.0102}
-SWIFT_128_REFERENCE = "SWIFT minimal SPH at 128 on its own glass (other particles than spf's)"
 
 # Momentum: pair forces are antisymmetric bit for bit and the ICs are at rest, so |sum m v|
 # stays at round-off relative to sum m |v| (1e-16 per operation, ~1e5 accumulations). A
@@ -402,8 +398,8 @@ def peer_l1(resolution):
         return values, f"{peers.SOURCE}, scored here", True
     if resolution == 64:
         return peers.SOD_L1_64, peers.SOURCE, True
-    if resolution == 128:
-        return {"minimal": SWIFT_L1_128}, SWIFT_128_REFERENCE, False
+    if resolution == 128:  # on spf's glass seed 0 particles; the snapshots are not kept
+        return peers.SOD_L1_128, f"{peers.SOURCE} (tabulated: the snapshot is not kept)", True
     return {}, "", False
 
 
