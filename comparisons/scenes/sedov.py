@@ -79,9 +79,13 @@ OCTANT_SPREAD_TOLERANCE = 0.1
 SEED_SCATTER_32 = 0.016
 # The density L1 against its smoothing floor: SPH at h cannot beat the exact solution smoothed
 # at h, and a correct code stays within a fixed factor of it at every resolution. The factor:
-# the larger of the positive controls' at 32^3 (SWIFT minimal 1.121, SPHENIX 1.163, on spf's
-# particles), widened by twice the seed scatter.
-FLOOR_RATIO_OF_CONTROLS = 1.163
+# the largest of the positive controls' (SWIFT minimal and SPHENIX on spf's particles: 1.043 and
+# 1.057 at 16^3, 1.121 and 1.163 at 32^3, 1.581 and 1.385 at 64^3, the last two from runs too
+# large to keep, reference/peers/README.md), widened by twice the seed scatter. Loose by
+# necessity: SWIFT minimal's shock lags 3.6 % at 64^3 (0.7 h, within the radius check) and its
+# L1 follows. Its L1 order over 16-64 is 0.16 (SPHENIX 0.07, the floor's 0.33): no fixed order
+# is one that correct codes reach here, so the orders are measured values.
+FLOOR_RATIO_OF_CONTROLS = 1.581
 FLOOR_RATIO_CEILING = FLOOR_RATIO_OF_CONTROLS * (1.0 + 2.0 * SEED_SCATTER_32)
 # Same-equations equivalence (layer c): spf's peer configuration and SWIFT minimal on the same
 # particles have density L1 within twice its seed scatter.
