@@ -394,9 +394,12 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
         committed = None
     return Outcome(ALL_PASSED if ok else SOME_FAILED, out, len(judged), passed, message,
                    model["runs"],
-                   failing_claims=[c.title for c in model["claims"] if c.verdict == "FAIL"],
-                   failing_checks=[f"{r['scene']} / {r['case']}: {r['check']}" for r in judged
-                                   if r["passed"] is not True],
+                   failing_claims=[c.title for c in model["claims"] if c.verdict == "FAIL"
+                                   and c.section != CONTROL]
+                   + [f"negative control PASSED (the judge misses its fault): {c.title}"
+                      for c in model["claims"] if c.section == CONTROL and c.verdict == "PASS"],
+                   failing_checks=[f"{r['scene']} / {r['case']}: {r['check']}"
+                                   for r in engine_rows if r["passed"] is not True],
                    changed_verdicts=(verdict_changes(committed / "results.csv", model["rows"])
                                      if committed else []),
                    committed=committed)
