@@ -62,8 +62,18 @@ def block(summary, tier, stale="", style=""):
     if summary.get("claims") and style != HEADLINE_ONLY:
         lines += ["", "| claim | paper or reference | spf | verdict |", "|---|---|---|---|"]
         lines += [f"| {_cell(c['title'])} | {_cell(c['reference'])} | {_cell(c['measured'])} "
-                  f"| {c['verdict']} |" for c in summary["claims"]]
+                  f"| {_verdict(c)} |" for c in summary["claims"]]
     return "\n".join(lines + ["", MARKER.format(tier=tier, style=style, edge="end")])
+
+
+def _verdict(claim):
+    """A claim's verdict as the report prints it: a negative control's FAIL is its expected
+    outcome (comparisons/harness/report.py)."""
+    if claim.get("section") == "control":
+        return {"FAIL": "FAIL (as it must)",
+                "PASS": "**PASS: the judge misses a known fault**"}.get(claim["verdict"],
+                                                                      claim["verdict"])
+    return claim["verdict"]
 
 
 def updated(readme, reports=ROOT / "reports"):
