@@ -249,6 +249,15 @@ def initial_energy():
     return half * (LEFT[2] + RIGHT[2]) / (GAMMA - 1.0)
 
 
+def on_peer_particles(p):
+    """True when the run starts from the particles SWIFT ran from: the peer's own file, or spf's
+    glass seed 0 at the default tile, neighbour number and kernel, from which every peer run
+    started (reference/peers/README.md; tests/test_reference_peers.py checks the files)."""
+    return p.initial_particles == "peer" or (
+        p.glass_seed == 0 and p.n_sph == Params.n_sph and p.kernel == Params.kernel
+        and p.glass_n_per_side == Params.glass_n_per_side)
+
+
 def is_peer_configuration(p):
     """True for spf's settings nearest SWIFT minimal's (PEER_CONFIGURATION) on its particles."""
     return all(getattr(p, key) == value for key, value in PEER_CONFIGURATION.items())
@@ -351,8 +360,7 @@ def metrics(result, p):
     fields = _particle_fields(particles)
     exact_fields = dict(zip(FIELDS, exact(x, t)))
     errors = window_l1(x, fields, t)
-    rows = l1_rows(errors, p.resolution, p.initial_particles == "peer",
-                   is_peer_configuration(p))
+    rows = l1_rows(errors, p.resolution, on_peer_particles(p), is_peer_configuration(p))
     waves = riemann.wave_positions(t, INTERFACE, LEFT, RIGHT, GAMMA)
     for name, position in waves.items():
         near = np.abs(x - position) < FEATURE_HALF_WIDTH
@@ -409,22 +417,20 @@ def l1_name(field):
 
 def l1_rows(errors, resolution, on_peer_particles, peer_configuration):
     """The L1 rows: each a measured value (convergence judges them across resolutions); beside
-    it, where SWIFT minimal ran, the ratio to its L1 (layer d, a ranking); and for spf's peer
-    configuration on the peer's own particles, the equivalence check (layer c)."""
+    it, where SWIFT minimal ran from these very particles, the ratio to its L1 (layer d, a
+    ranking); and for spf's peer configuration there, the equivalence check (layer c)."""
     values, source, same_particles = peer_l1(resolution)
     rows = []
     for field in FIELDS:
         rows.append(checks.info(l1_name(field), errors[field], "code",
                                 "SPHENIX window L1 per particle against the exact solution "
                                 "(Toro 2009 ch. 4); judged across resolutions"))
-        if not values:
-            continue
+        if not values or not (on_peer_particles and same_particles):
+            continue  # no peer ran from these particles: nothing to set beside
         minimal = values["minimal"][field]
-        where = source if same_particles else f"{source}; not the same particles"
         rows.append(checks.info(f"L1 {field}: spf / SWIFT minimal", errors[field] / minimal, "",
-                                f"ranking, not a verdict; {where}"))
-        if (peer_configuration and on_peer_particles and same_particles
-                and field in EQUIVALENCE_FIELDS):
+                                f"ranking, not a verdict; {source}"))
+        if peer_configuration and field in EQUIVALENCE_FIELDS:
             margin = EQUIVALENCE_MARGIN[field]
             rows.append(checks.relative(
                 f"L1 {field}: peer configuration against SWIFT minimal", errors[field], minimal,
