@@ -74,22 +74,24 @@ MOMENTUM_ROUND_OFF = 1e-12
 # Octant spread of the radial momentum: the energy goes into ~N_SPH/8 particles per octant of
 # a glass; a spread beyond 10 % means a directional force error, not deposition noise.
 OCTANT_SPREAD_TOLERANCE = 0.1
-# The density L1's relative seed scatter at 32^3 (spf's hydra defaults, glass seeds 0-2: 0.4141,
-# 0.4015, 0.4087; the peer configuration's is smaller, 0.65 %; docs/judge.md).
-SEED_SCATTER_32 = 0.016
+# The density L1's relative seed scatter per resolution, the larger of spf's hydra defaults and
+# the peer configuration over glass seeds 0-2 (docs/judge.md): 16^3 hydra 2.0 %, peer
+# configuration 2.65 %; 32^3 hydra 1.6 % (0.4141, 0.4015, 0.4087), peer configuration 0.65 %.
+# A resolution without one has no equivalence check (an allowance is never borrowed).
+SEED_SCATTER = {16: 0.0265, 32: 0.016}
 # The density L1 against its smoothing floor: SPH at h cannot beat the exact solution smoothed
 # at h, and a correct code stays within a fixed factor of it at every resolution. The factor:
 # the largest of the positive controls' (SWIFT minimal and SPHENIX on spf's particles: 1.043 and
 # 1.057 at 16^3, 1.121 and 1.163 at 32^3, 1.581 and 1.385 at 64^3, the last two from runs too
-# large to keep, reference/peers/README.md), widened by twice the seed scatter. Loose by
+# large to keep, reference/peers/README.md), widened by twice the largest seed scatter. Loose by
 # necessity: SWIFT minimal's shock lags 3.6 % at 64^3 (0.7 h, within the radius check) and its
 # L1 follows. Its L1 order over 16-64 is 0.16 (SPHENIX 0.07, the floor's 0.33): no fixed order
 # is one that correct codes reach here, so the orders are measured values.
 FLOOR_RATIO_OF_CONTROLS = 1.581
-FLOOR_RATIO_CEILING = FLOOR_RATIO_OF_CONTROLS * (1.0 + 2.0 * SEED_SCATTER_32)
+FLOOR_RATIO_CEILING = FLOOR_RATIO_OF_CONTROLS * (1.0 + 2.0 * max(SEED_SCATTER.values()))
 # Same-equations equivalence (layer c): spf's peer configuration and SWIFT minimal on the same
-# particles have density L1 within twice its seed scatter.
-EQUIVALENCE_MARGIN = 2.0 * SEED_SCATTER_32
+# particles have density L1 within twice its seed scatter at that resolution.
+EQUIVALENCE_MARGIN = {n: 2.0 * scatter for n, scatter in SEED_SCATTER.items()}
 FIELDS = ("density", "radial velocity", "pressure")
 # Long enough to measure: the energy starts in the N_SPH particles within ~2h of the centre;
 # the blast is self-similar only once its shock is well outside them, R >= 3 ambient h.
@@ -322,11 +324,15 @@ def peer_rows(measured, p):
                                 f"ranking, not a verdict; {source}"))
     if is_peer_configuration(p):
         minimal = values["minimal"]["L1 density"]
-        rows.append(checks.relative(
+        margin = EQUIVALENCE_MARGIN.get(p.resolution)
+        row = checks.relative(
             "L1 density: peer configuration against SWIFT minimal", measured["L1 density"],
-            minimal, EQUIVALENCE_MARGIN, "code", f"same equations on the same particles: within "
-            f"{EQUIVALENCE_MARGIN:.3f} (2x the seed scatter of this L1) of SWIFT minimal's "
-            f"{minimal:.4g}; {source}"))
+            minimal, margin if margin is not None else float("nan"), "code",
+            f"same equations on the same particles: within 2x the seed scatter of this L1 "
+            f"({margin if margin is not None else float('nan'):.3f}) of SWIFT minimal's "
+            f"{minimal:.4g}; {source}")
+        rows.append(row if margin is not None else checks.unjudged(
+            row, f"no seed scatter measured at {p.resolution}^3"))
     return rows
 
 

@@ -91,10 +91,13 @@ MINIMUM_L1_ORDER = 0.4
 # Long enough to measure: the shock forms over ~2-3 h; until it has moved 3 h from the
 # interface the profile is the smoothed initial jump, and L1 measures the initial smoothing.
 MINIMUM_SHOCK_TRAVEL_H = 3.0
-# The reproducibility of the L1 norms at resolution 32: their relative standard deviation over
-# glass seeds 0, 1, 2 (spf at 5c4f0d5, docs/judge.md), for hydra's equations and for the peer
-# configuration; the larger of the two per field.
-SEED_SCATTER_32 = {"density": 0.026, "velocity": 0.025, "pressure": 0.026}
+# The reproducibility of the L1 norms per resolution: their relative standard deviation over
+# glass seeds 0, 1, 2 (docs/judge.md), the larger of hydra's equations and the peer
+# configuration per field. A resolution without one has no equivalence check (an allowance is
+# never borrowed from another resolution).
+SEED_SCATTER = {32: {"density": 0.026, "velocity": 0.025, "pressure": 0.026},
+                64: {"density": 0.019, "velocity": 0.025, "pressure": 0.022}}
+SEED_SCATTER_32 = SEED_SCATTER[32]
 # Same-equations equivalence (layer c): spf's peer configuration and SWIFT minimal on the same
 # particles agree within twice the seed scatter: a difference below it is one this test cannot
 # resolve, one above it is a difference of scheme. Velocity is left out: its L1 is set by the
@@ -102,7 +105,8 @@ SEED_SCATTER_32 = {"density": 0.026, "velocity": 0.025, "pressure": 0.026}
 # signal velocity): changing only spf's alpha, beta and switch to SWIFT's moves spf's v_x L1 by
 # 12 % and its density and pressure L1 by 1.3 % and 0.0 % (docs/judge.md).
 EQUIVALENCE_FIELDS = ("density", "pressure")
-EQUIVALENCE_MARGIN = {field: 2.0 * SEED_SCATTER_32[field] for field in EQUIVALENCE_FIELDS}
+EQUIVALENCE_MARGIN = {n: {field: 2.0 * scatter[field] for field in EQUIVALENCE_FIELDS}
+                      for n, scatter in SEED_SCATTER.items()}
 FIELDS = ("density", "velocity", "pressure")
 SWEEP_L1 = f"L1 density in {WINDOW[0]} < x < {WINDOW[1]}"  # what the stress tier's sweep plots
 
@@ -431,11 +435,13 @@ def l1_rows(errors, resolution, on_peer_particles, peer_configuration):
         rows.append(checks.info(f"L1 {field}: spf / SWIFT minimal", errors[field] / minimal, "",
                                 f"ranking, not a verdict; {source}"))
         if peer_configuration and field in EQUIVALENCE_FIELDS:
-            margin = EQUIVALENCE_MARGIN[field]
-            rows.append(checks.relative(
+            margin = EQUIVALENCE_MARGIN.get(resolution, {}).get(field, float("nan"))
+            row = checks.relative(
                 f"L1 {field}: peer configuration against SWIFT minimal", errors[field], minimal,
                 margin, "code", f"same equations on the same particles: within {margin:.3f} "
-                f"(2x the seed scatter of this L1) of SWIFT minimal's {minimal:.4g}; {source}"))
+                f"(2x the seed scatter of this L1) of SWIFT minimal's {minimal:.4g}; {source}")
+            rows.append(row if resolution in EQUIVALENCE_MARGIN else checks.unjudged(
+                row, f"no seed scatter measured at resolution {resolution}"))
     return rows
 
 
