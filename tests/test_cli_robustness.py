@@ -20,19 +20,14 @@ import pytest
 from comparisons.harness import interrupts
 from comparisons.harness.cli import main
 
-from test_cli_contract import TINY_GLASS, assert_empty, assert_one_line_errors, run_cli
+# isolated: the contract tests' autouse fixture (each test in its own folder), used here too
+from test_cli_contract import (TINY_GLASS, assert_empty, assert_one_line_errors,  # noqa: F401
+                               isolated, run_cli)
 
 REPOSITORY = Path(__file__).resolve().parents[1]
 SOD_32 = ["run", "sod", "--set", "resolution=32"]
 # Long enough for any point to be reached on a loaded 2-core machine; the rows stop far sooner.
 WAIT_S = 120.0
-
-
-@pytest.fixture(autouse=True)
-def isolated(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv("SPF_CACHE_DIR", os.environ.get("SPF_CACHE_DIR")
-                       or str(tmp_path / "cache"))
 
 
 def _start(argv, out, env=None):
