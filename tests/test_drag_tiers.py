@@ -227,8 +227,8 @@ def test_ablation_cases_span_settings_models_and_realisations():
     both = cases.settings({"a": (1, 2, 3), "b": ("x", "y")}, combinations=({"a": 2, "b": "y"},))
     assert both == [{}, {"a": 2}, {"a": 3}, {"b": "y"}, {"a": 2, "b": "y"}]
     fixed = drag_fixed.tiers()["ablation"]
-    assert len(fixed) == n_settings * len(cases.FIXED_CLAIM_MODELS) * len(
-        setup.REALISATION_SEEDS)
+    assert len(fixed) == (n_settings * len(cases.FIXED_CLAIM_MODELS)
+                          + len(cases.H_RESPONSE_SETTINGS)) * len(setup.REALISATION_SEEDS)
     assert {o.get("clump_preparation", "relaxed") for o in fixed.values()} == set(
         setup.CLUMP_PREPARATIONS)
 
@@ -309,7 +309,13 @@ def test_the_case_lists_are_outside_the_code_hash(monkeypatch):
     assert len(drag_fixed.tiers()["full"]) > len(tiers_before["full"])
 
 
-def test_ablation_axes_are_the_options_the_run_code_names():
-    """cases.ABLATION_AXES (tier definitions) varies exactly setup.ABLATION_OPTIONS (the run
-    code's list, which decides a run's Table rows)."""
-    assert tuple(cases.ABLATION_AXES) == setup.ABLATION_OPTIONS
+def test_ablation_axes_hold_the_options_the_run_code_names():
+    """cases.ABLATION_AXES (tier definitions) varies every one of setup.ABLATION_OPTIONS (the
+    run code's list, which decides a run's per-run Table info rows), each with its default
+    first, and every axis is a drag parameter."""
+    assert set(setup.ABLATION_OPTIONS) <= set(cases.ABLATION_AXES)
+    assert cases.RUN_CODE_AXES == setup.ABLATION_OPTIONS
+    default = drag_fixed.Params()
+    for key, values in cases.ABLATION_AXES.items():
+        assert values[0] == getattr(default, key), key
+        assert drag_decelerating.Params(**{key: values[1]})  # a valid value of the parameter

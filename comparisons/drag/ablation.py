@@ -16,6 +16,7 @@ import numpy as np
 from . import cases
 from . import fixed_rows
 from . import decelerating_rows
+from . import h_response
 from . import runs
 from . import stats
 
@@ -124,6 +125,10 @@ DECELERATING_CLAIMS = (
           "R_eff / h_ij vs Table 1, Mach 1/3, x1", _table1_error),
 )
 
+# Experiments across several settings, whose rows a scene's tier adds to the claims' (by the
+# claims it judges): set 5's h-response (issue 24 item 2).
+EXPERIMENTS = {FIXED_CLAIMS: h_response.rows, DECELERATING_CLAIMS: None}
+
 
 def claiming(all_runs):
     """The runs that claim paper measurements (a smoke run with compare_with_paper off feeds
@@ -178,7 +183,8 @@ def tier_rows(summaries, params_class, paper_rows, claims):
         if setting != default:
             rows += [replace(r, check=ablation_name(setting, r.check, default))
                      for r in paper_rows(group, params_class, axes) if r.check in wanted]
-    return rows
+    experiment = EXPERIMENTS.get(claims)
+    return rows + (experiment(models, params_class) if experiment else [])
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,10 @@ Case names are for folders and the report only; every row is keyed on the parame
 (comparisons.drag.runs), so renaming a case changes no row. Cases that would run the same model
 twice (the same physics and seed; see runs.physics_key) are merged, keeping the longest run.
 
-Adding an engine option to the ablation is one line in ABLATION_AXES (its DragParams field,
-setup.ENGINE_OPTIONS entry and setup.ABLATION_OPTIONS name being the others).
+Adding an engine option to the ablation is one line in ABLATION_AXES (its DragParams field and
+setup.ENGINE_OPTIONS entry being the others). Only the axes in setup.ABLATION_OPTIONS (run code)
+keep a run among the paper's models for drag_decelerating's per-run Table info rows; the tier
+rows, which judge, take every axis here.
 
 This module is not run code: the scenes read it only in their ``tiers()`` hook, which the code
 hash (comparisons.harness.provenance) leaves out, because a case only chooses parameters and
@@ -14,10 +16,15 @@ every run records its parameters. So adding a case, a value of an axis or a comb
 re-runs nothing that is stored; the run code must never import this module (a test says so).
 """
 
+from spf.gravity.softening import SPLINE_CONVENTIONS
+from spf.physics import Hydro
 from spf.symmetrisation import SYMMETRISATIONS
 
 from . import runs
 from . import setup
+
+SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spline's extent
+# is 2.8 Plummer-equivalent lengths (spf.gravity.softening, GADGET's convention)
 
 # The options the ablation varies, each with its values, the default first (issue 12 item 3:
 # the engine's unstated choices, and the clump's preparation).
@@ -29,7 +36,22 @@ ABLATION_AXES = {
     "density_estimate": ("symmetrised", "gather"),
     "viscosity_density": ("arithmetic", "geometric", "harmonic"),
     "tc92_pairs": setup.TC92_PAIRS,
+    # Issue 24 items 2-3, axes whose runs the run code need not know (their runs are not the
+    # paper's models for drag_decelerating's per-run Table info rows; the tier rows judge them).
+    # The h-response experiment (comparisons.drag.h_response): twice the step, so the clump
+    # approaches twice as far per hydra h update (h lags), and h solved every step (no lag).
+    "courant": (Hydro.courant, 2.0 * Hydro.courant),
+    "smoothing": ("hydra", "exact"),
+    # Monaghan's viscosity halved, one parameter at a time (hydra's form at v4.0 is uncertain)
+    "alpha": (1.0, 0.5),
+    "beta": (2.0, 1.0),
+    # the paper's 72 kpc read as the spline's extent (Plummer-equivalent 72 / 2.8 kpc) rather
+    # than as the Plummer-equivalent length
+    "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC),
 }
+# The tier's axes the run code names (setup.ABLATION_OPTIONS: a run off their defaults is still
+# one of the paper's models for its own Table rows); the rest are tier definitions only.
+RUN_CODE_AXES = setup.ABLATION_OPTIONS
 # Settings that change several axes at once, tried beside the one-at-a-time settings (e.g. the
 # combination the one-at-a-time matrix points to): ({key: value, ...}, ...).
 ABLATION_COMBINATIONS = ()
@@ -167,8 +189,29 @@ def fixed_tiers(params_class):
         "quick": {"quick: Mach 1 arithmetic, 0.3 Mpc": {"travel_mpc": 0.3,
                                                          "compare_with_paper": False}},
         "full": fixed_full_cases(params_class),
-        "ablation": ablation_cases(FIXED_CLAIM_MODELS, params_class),
+        "ablation": h_response_first(ablation_cases(FIXED_CLAIM_MODELS, params_class),
+                                     params_class),
     }
+
+
+# The h-response experiment (comparisons.drag.h_response) takes set 5 in all four means at its
+# settings; the ablation's claim models hold three, so geometric is added at each setting.
+H_RESPONSE_SETTINGS = ({"courant": ABLATION_AXES["courant"][1]},
+                       {"smoothing": ABLATION_AXES["smoothing"][1]})
+
+
+def h_response_first(ablation, params_class):
+    """The ablation's cases with the h-response experiment's first (its settings' runs and
+    set 5 geometric at each), so an interrupted tier has the experiment whole."""
+    geometric = {"symmetrisation": "geometric", "temperature_k": PRIMARY_T,
+                 "velocity_kms": velocity(1.0, PRIMARY_T)}
+    first = {}
+    for setting in H_RESPONSE_SETTINGS:
+        label = setting_label(setting)
+        first.update({name: overrides for name, overrides in ablation.items()
+                      if name.startswith(label + " |")})
+        first.update(realised(f"{label} | set5 geometric", {**geometric, **setting}))
+    return merged({**first, **ablation}, params_class)
 
 
 def decelerating_tiers(params_class):

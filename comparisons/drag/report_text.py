@@ -13,6 +13,7 @@ from . import ablation
 from . import cases
 from . import decelerating_rows
 from . import fixed_rows
+from . import h_response
 from . import runs
 from . import stats
 from .run_checks import ALTERNATIVE, MIN_BLOCK_OVER_AUTOCORRELATION, MIN_TRAVEL_HIJ
@@ -178,7 +179,35 @@ def fixed_discussion(summaries, rows):
                      f"{fixed_rows.REMORA_COUNT_FACTOR:g}.")
     parts.append(_run_length(rows))
     parts.append(_ablation_conclusions(rows, ablation.FIXED_CLAIMS))
+    parts.append(_h_response(summaries))
     return _paragraphs(parts)
+
+
+def _h_response(summaries):
+    """The h-response experiment's paragraph and table (comparisons.drag.h_response)."""
+    from ..scenes import drag_fixed
+
+    params_class = drag_fixed.Params
+    models = runs.models_of(ablation.claiming(runs.runs_from(summaries, params_class)))
+    found = h_response.measure(models, params_class)
+    outcome = h_response.verdict(found)
+    if outcome is None:
+        return ""
+    kh, s = (h_response.rise(found, q) for q in ("K/H", "S"))
+    exact = found.get("exact h")
+    bracket = (f" With h solved every step (no lag) K/H is {_g(exact['K/H'][0])} and S "
+               f"{_g(exact['S'][0])}." if exact else "")
+    return (f"The h-response experiment (issue 24; set 5, all four means, criterion fixed "
+            f"before the runs in comparisons.drag.h_response). Doubling the step moves the "
+            f"clump {_g(found['courant x2']['approach'][0])} kpc per h update instead of "
+            f"{_g(found['defaults']['approach'][0])}; against the defaults, the kernel/harmonic "
+            f"ratio moves by {kh:+.2f} and R_eff arithmetic/harmonic by {s:+.2f} standard "
+            f"errors (from {_g(found['defaults']['K/H'][0])} to "
+            f"{_g(found['courant x2']['K/H'][0])}, and from {_g(found['defaults']['S'][0])} to "
+            f"{_g(found['courant x2']['S'][0])}, where R_eff following h_ij would give "
+            f"{_g(found['defaults']['S nominal'][0])}). The pinning lead is **{outcome}** "
+            f"(a rise above {h_response.LEAD_SIGNIFICANCE:g} standard errors supports it)."
+            + bracket + "\n\n" + h_response.markdown(found))
 
 
 def _poisson_sentence(model):
