@@ -91,3 +91,47 @@ def test_the_rows_and_the_paragraph_reach_the_tier():
     text = drag_fixed.discussion(summaries, per_run + list(rows.values()))
     assert "The pinning lead is **supported**" in text
     assert "| kernel / harmonic drag (paper 2.4) |" in text
+
+
+def set6_reading_runs(drag_of):
+    """Every set-6 reading, compact and extended, three realisations; drag_of(key, kind)."""
+    out = []
+    for key in cases.SET6_READINGS:
+        mach, temperature, symmetrisation = key
+        for kind, extra in (("compact", {}),
+                            ("extended", {"clump_repulsion_kpc": cases.SET6_REPULSION_KPC})):
+            for seed in (0, 1, 2):
+                overrides = {"temperature_k": temperature, "symmetrisation": symmetrisation,
+                             "velocity_kms": cases.velocity(mach, temperature), **extra}
+                if seed:
+                    overrides.update(glass_seed=seed, clump_seed=seed)
+                out.append(summary(drag_fixed, f"{key} {kind} {seed}", overrides,
+                                   fixed_values(drag_of(key, kind) * (1 + 0.02 * (seed - 1)))))
+    return out
+
+
+def test_set6_readings_are_info_rows_and_name_the_consistent_reading():
+    from comparisons.drag import set6_readings
+
+    summaries = set6_reading_runs(lambda key, kind: (3.3e35 if kind == "compact" else 4.0e35))
+    rows = rows_by_name(drag_fixed.tier_checks(summaries))
+    mine = {n: r for n, r in rows.items() if n.startswith(set6_readings.PREFIX)}
+    assert mine and all(r.kind == "info" for r in mine.values())
+    assert len({n.split("]")[0] for n in mine}) == len(cases.SET6_READINGS)
+    # the paper's set-5 harmonic drag is 6.0e35: the only reading its numbers make consistent
+    assert set6_readings.consistent_readings(rows) == ["Mach 1, 1e+08 K, harmonic"]
+    ratio = rows["set 6 reading [Mach 1/3, 1e+08 K, arithmetic]: drag ratio compact / extended"]
+    assert ratio.measured == pytest.approx(3.3 / 4.0) and ratio.expected == pytest.approx(
+        6.0 / 4.2)
+    text = drag_fixed.discussion(summaries, list(rows.values()))
+    assert "under Mach 1, 1e+08 K, harmonic." in text
+    assert "more than the extended one under no reading" in text
+
+
+def test_no_set6_reading_rows_without_both_clumps():
+    from comparisons.drag import set6_readings
+
+    compact_only = [s for s in set6_reading_runs(lambda key, kind: 5e35)
+                    if "extended" not in s["case"]]
+    rows = rows_by_name(drag_fixed.tier_checks(compact_only))
+    assert not any(n.startswith(set6_readings.PREFIX) for n in rows)

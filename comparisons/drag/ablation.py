@@ -17,6 +17,7 @@ from . import cases
 from . import fixed_rows
 from . import decelerating_rows
 from . import h_response
+from . import set6_readings
 from . import runs
 from . import stats
 
@@ -126,8 +127,8 @@ DECELERATING_CLAIMS = (
 )
 
 # Experiments across several settings, whose rows a scene's tier adds to the claims' (by the
-# claims it judges): set 5's h-response (issue 24 item 2).
-EXPERIMENTS = {FIXED_CLAIMS: h_response.rows, DECELERATING_CLAIMS: None}
+# claims it judges): set 5's h-response and set 6 under each reading (issue 24 items 2, 5).
+EXPERIMENTS = {FIXED_CLAIMS: (h_response.rows, set6_readings.rows), DECELERATING_CLAIMS: ()}
 
 
 def claiming(all_runs):
@@ -183,8 +184,9 @@ def tier_rows(summaries, params_class, paper_rows, claims):
         if setting != default:
             rows += [replace(r, check=ablation_name(setting, r.check, default))
                      for r in paper_rows(group, params_class, axes) if r.check in wanted]
-    experiment = EXPERIMENTS.get(claims)
-    return rows + (experiment(models, params_class) if experiment else [])
+    for experiment in EXPERIMENTS.get(claims, ()):
+        rows += experiment(models, params_class)
+    return rows
 
 
 @dataclass(frozen=True)

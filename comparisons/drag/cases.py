@@ -93,6 +93,26 @@ def merged(cases, params_class):
     return {name: overrides for name, overrides, _ in kept.values()}
 
 
+# Set 6 under each reading the paper allows (comparisons.drag.set6_readings): (Mach, T, mean)
+SET6_READINGS = tuple((mach, temperature, symmetrisation) for mach in (1.0 / 3.0, 1.0)
+                      for temperature in (PRIMARY_T, ALTERNATIVE_T)
+                      for symmetrisation in ("arithmetic", "harmonic"))
+
+
+def set6_reading_cases():
+    """The compact and extended clump at every reading, three realisations each (most are
+    merged with set 5's and set 6's own runs)."""
+    out = {}
+    for mach, temperature, symmetrisation in SET6_READINGS:
+        base = {"temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
+                "symmetrisation": symmetrisation}
+        name = f"set6 reading M={mach:.2g} T={temperature:.0e} {symmetrisation}"
+        out.update(realised(name + " compact", base))
+        out.update(realised(name + " extended",
+                            {**base, "clump_repulsion_kpc": SET6_REPULSION_KPC}))
+    return out
+
+
 def fixed_full_cases(params_class):
     """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most."""
     cases = {}
@@ -112,7 +132,7 @@ def fixed_full_cases(params_class):
             cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
                 "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
-    return merged(cases, params_class)
+    return merged({**cases, **set6_reading_cases()}, params_class)
 
 
 def decelerating_full_cases(params_class):

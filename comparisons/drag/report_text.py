@@ -15,6 +15,7 @@ from . import decelerating_rows
 from . import fixed_rows
 from . import h_response
 from . import runs
+from . import set6_readings
 from . import stats
 from .run_checks import ALTERNATIVE, MIN_BLOCK_OVER_AUTOCORRELATION, MIN_TRAVEL_HIJ
 
@@ -180,7 +181,42 @@ def fixed_discussion(summaries, rows):
     parts.append(_run_length(rows))
     parts.append(_ablation_conclusions(rows, ablation.FIXED_CLAIMS))
     parts.append(_h_response(summaries))
+    parts.append(_set6_readings(tier))
     return _paragraphs(parts)
+
+
+def _set6_readings(tier):
+    """Set 6 under each reading: a table from the tier rows, and which reading the paper's
+    own numbers support."""
+    prefix = set6_readings.PREFIX + " ["
+    labels = list(dict.fromkeys(name[len(prefix):name.index("]")] for name in tier
+                                if name.startswith(prefix)))
+    if not labels:
+        return ""
+
+    def value(label, what):
+        row = tier.get(f"{set6_readings.PREFIX} [{label}]: {what}")
+        return _g(row.measured) if row is not None and np.isfinite(row.measured) else "-"
+
+    lines = ["| reading | spf compact [dyne] | spf extended [dyne] | compact / extended "
+             "(paper 1.43) | the paper's own drag here / 6.0e35 |", "|---|---|---|---|---|"]
+    for label in labels:
+        lines.append(f"| {label} | {value(label, 'drag, compact')} | "
+                     f"{value(label, 'drag, extended')} | "
+                     f"{value(label, 'drag ratio compact / extended')} | "
+                     f"{value(label, set6_readings.OWN)} |")
+    consistent = set6_readings.consistent_readings(tier)
+    ratios = [tier.get(f"{set6_readings.PREFIX} [{label}]: drag ratio compact / extended")
+              for label in labels]
+    above = [label for label, r in zip(labels, ratios) if r is not None and r.measured > 1.0]
+    text = (f"Set 6 under each reading the paper allows (issue 24; info rows, "
+            f"comparisons.drag.set6_readings). The paper's compact drag, 6.0e35 dyne 'found "
+            f"earlier', agrees with its own numbers at that configuration (within "
+            f"{set6_readings.TOLERANCE:.0%}) under "
+            + (", ".join(consistent) if consistent else "no reading tried")
+            + ". In spf the compact clump drags more than the extended one under "
+            + (", ".join(above) if above else "no reading") + ".")
+    return text + "\n\n" + "\n".join(lines)
 
 
 def _h_response(summaries):
