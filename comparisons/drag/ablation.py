@@ -143,8 +143,8 @@ def _holds(verdict):
 
 def outcomes(passed, claims):
     """Per claim whose models ran: (claim, the settings under which it holds, as their labels
-    "key=value"), "defaults" first when it holds there. ``passed`` maps each tier row's check name to its verdict
-    (True, False or None)."""
+    "key=value"), "defaults" first when it holds there. ``passed`` maps each tier row's check
+    name to its verdict (True, False or None)."""
     settings = sorted({name.split("]: ", 1)[0] + "]" for name in passed
                        if name.startswith("ablation [")})
     found = []
