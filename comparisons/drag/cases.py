@@ -26,6 +26,14 @@ from . import setup
 SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spline's extent
 # is 2.8 Plummer-equivalent lengths (spf.gravity.softening, GADGET's convention)
 
+# Issue 24 item 3's further axes, one value each: Monaghan's viscosity halved one parameter at a
+# time (hydra's form at v4.0 is uncertain), and the paper's 72 kpc read as the spline's extent
+# (Plummer-equivalent 72 / 2.8 kpc) rather than as the Plummer-equivalent length. Held back
+# from the tier until a rebuild has the CPU for their 54 runs (docs/design.md, "ablation").
+FURTHER_AXES = {"alpha": (1.0, 0.5), "beta": (2.0, 1.0),
+                "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC)}
+OTHER_AXES = {}  # FURTHER_AXES once they run
+
 # The options the ablation varies, each with its values, the default first (issue 12 item 3:
 # the engine's unstated choices, and the clump's preparation).
 # Its keys are setup.ABLATION_OPTIONS (run code: which parameters may differ from the defaults
@@ -42,12 +50,6 @@ ABLATION_AXES = {
     # approaches twice as far per hydra h update (h lags), and h solved every step (no lag).
     "courant": (Hydro.courant, 2.0 * Hydro.courant),
     "smoothing": ("hydra", "exact"),
-    # Monaghan's viscosity halved, one parameter at a time (hydra's form at v4.0 is uncertain)
-    "alpha": (1.0, 0.5),
-    "beta": (2.0, 1.0),
-    # the paper's 72 kpc read as the spline's extent (Plummer-equivalent 72 / 2.8 kpc) rather
-    # than as the Plummer-equivalent length
-    "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC),
 }
 # The tier's axes the run code names (setup.ABLATION_OPTIONS: a run off their defaults is still
 # one of the paper's models for its own Table rows); the rest are tier definitions only.
