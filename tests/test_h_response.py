@@ -119,7 +119,8 @@ def test_set6_readings_are_info_rows_and_name_the_consistent_reading():
     assert mine and all(r.kind == "info" for r in mine.values())
     assert len({n.split("]")[0] for n in mine}) == len(cases.SET6_READINGS)
     # the paper's set-5 harmonic drag is 6.0e35: the only reading its numbers make consistent
-    assert set6_readings.consistent_readings(rows) == ["Mach 1, 1e+08 K, harmonic"]
+    assert set6_readings.consistent_readings({n: r.reference for n, r in rows.items()}) == [
+        "Mach 1, 1e+08 K, harmonic"]
     ratio = rows["set 6 reading [Mach 1/3, 1e+08 K, arithmetic]: drag ratio compact / extended"]
     assert ratio.measured == pytest.approx(3.3 / 4.0) and ratio.expected == pytest.approx(
         6.0 / 4.2)
@@ -135,3 +136,16 @@ def test_no_set6_reading_rows_without_both_clumps():
                     if "extended" not in s["case"]]
     rows = rows_by_name(drag_fixed.tier_checks(compact_only))
     assert not any(n.startswith(set6_readings.PREFIX) for n in rows)
+
+
+def test_the_experiments_are_info_claims_on_the_first_page():
+    from comparisons.drag.claims import experiment_claims
+
+    summaries = experiment(following) + set6_reading_runs(
+        lambda key, kind: (3.3e35 if kind == "compact" else 4.0e35))
+    rows = [dict(r.row(), case="tier") for r in drag_fixed.tier_checks(summaries)]
+    made = experiment_claims(rows, "drag_fixed")
+    assert [c.verdict for c in made] == ["INFO", "INFO"]
+    assert made[0].measured.startswith("supported: K/H")
+    assert made[1].measured.endswith("Mach 1, 1e+08 K, harmonic")
+    assert experiment_claims([], "drag_fixed") == []

@@ -122,7 +122,41 @@ def fixed_claims(summaries, rows, scene):
                              measured="; ".join(f"{r['check'].split('at ')[-1]}: "
                                                 f"{value_with_error(r['measured'], r['tolerance'])}"
                                                 for r in plateau if "R_eff/h_ij at" in r["check"])))
-    return out + ablation_claim(rows, ablation.FIXED_CLAIMS, scene)
+    return out + ablation_claim(rows, ablation.FIXED_CLAIMS, scene) + experiment_claims(rows,
+                                                                                      scene)
+
+
+def experiment_claims(rows, scene):
+    """INFO claims (outside the headline's counts) for the experiments on the paper's
+    mechanism: set 5's h-response and set 6 under each reading (issue 24)."""
+    from . import h_response, set6_readings
+
+    tier = {r["check"]: r for r in rows if r["case"] == "tier"}
+    out = []
+    lead = next((r for name, r in tier.items()
+                 if name.startswith(f"{h_response.PREFIX}: the pinning lead")), None)
+    if lead:
+        out.append(from_rows(
+            PAPER, "h-response: does a lagging h separate set 5's means? (the pinning lead)",
+            [{**r, "kind": "info"} for name, r in tier.items()
+             if name.startswith(h_response.PREFIX)], scene,
+            reference="the paper's 'suddenly sees many more than N_SPH neighbours' (sec. 5.1.4) "
+                      "presupposes a lag",
+            measured=lead["reference"].split(" (criterion")[0],
+            note="an experiment on the mechanism, not a verdict on the engine"))
+    readings = [r for name, r in tier.items() if name.startswith(set6_readings.PREFIX + " [")]
+    if readings:
+        consistent = set6_readings.consistent_readings(
+            {name: r["reference"] for name, r in tier.items()})
+        out.append(from_rows(
+            PAPER, "set 6 under each reading: which configuration gives the paper's 6.0e35?",
+            [{**r, "kind": "info"} for r in readings], scene,
+            reference="compact 6.0e35 dyne 'found earlier' (sec. 5.2.2)",
+            measured="the paper's own numbers give it under "
+                     + (", ".join(consistent) if consistent else "no reading tried"),
+            note="which reading the paper used is the question: info rows"))
+    return out
+
 
 
 TABLE_MACHS = ("1/3", "1", "2")

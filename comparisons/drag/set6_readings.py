@@ -112,12 +112,12 @@ def rows(models, params_class):
     return out
 
 
-def consistent_readings(tier_rows):
-    """The reading labels whose paper-number row says "consistent", from the tier rows."""
+def consistent_readings(references):
+    """The reading labels whose paper-number row says "consistent", from {row name: its
+    reference text} of the tier rows."""
     out = []
-    for name, row in tier_rows.items():
+    for name, reference in references.items():
         if name.startswith(PREFIX + " [") and name.endswith(OWN):
-            if "; consistent with" in row.reference:
+            if "; consistent with" in reference:
                 out.append(name[len(PREFIX) + 2:name.index("]")])
     return out
-
