@@ -16,6 +16,8 @@ import numpy as np
 from . import cases
 from . import fixed_rows
 from . import decelerating_rows
+from . import h_response
+from . import set6_readings
 from . import runs
 from . import stats
 
@@ -124,6 +126,10 @@ DECELERATING_CLAIMS = (
           "R_eff / h_ij vs Table 1, Mach 1/3, x1", _table1_error),
 )
 
+# Experiments across several settings, whose rows a scene's tier adds to the claims' (by the
+# claims it judges): set 5's h-response and set 6 under each reading (issue 24 items 2, 5).
+EXPERIMENTS = {FIXED_CLAIMS: (h_response.rows, set6_readings.rows), DECELERATING_CLAIMS: ()}
+
 
 def claiming(all_runs):
     """The runs that claim paper measurements (a smoke run with compare_with_paper off feeds
@@ -137,8 +143,8 @@ def _holds(verdict):
 
 def outcomes(passed, claims):
     """Per claim whose models ran: (claim, the settings under which it holds, as their labels
-    "key=value"), "defaults" first when it holds there. ``passed`` maps each tier row's check name to its verdict
-    (True, False or None)."""
+    "key=value"), "defaults" first when it holds there. ``passed`` maps each tier row's check
+    name to its verdict (True, False or None)."""
     settings = sorted({name.split("]: ", 1)[0] + "]" for name in passed
                        if name.startswith("ablation [")})
     found = []
@@ -178,6 +184,8 @@ def tier_rows(summaries, params_class, paper_rows, claims):
         if setting != default:
             rows += [replace(r, check=ablation_name(setting, r.check, default))
                      for r in paper_rows(group, params_class, axes) if r.check in wanted]
+    for experiment in EXPERIMENTS.get(claims, ()):
+        rows += experiment(models, params_class)
     return rows
 
 
