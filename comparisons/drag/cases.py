@@ -102,10 +102,14 @@ SET6_READINGS = tuple((mach, temperature, symmetrisation) for mach in (1.0 / 3.0
 
 
 def set6_reading_cases():
-    """The compact and extended clump at every reading, three realisations each (most are
-    merged with set 5's and set 6's own runs)."""
+    """The compact and extended clump at every reading, three realisations each (the Mach-1
+    compact ones merge with set 5's runs). The judged reading (Mach 1/3, PRIMARY_T,
+    arithmetic) is left out: set 6's own full-tier runs and the ablation's default-setting
+    realisations are those models already, under the names the combined tiers keep."""
     out = {}
     for mach, temperature, symmetrisation in SET6_READINGS:
+        if (mach, temperature, symmetrisation) == (1.0 / 3.0, PRIMARY_T, "arithmetic"):
+            continue
         base = {"temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "symmetrisation": symmetrisation}
         name = f"set6 reading M={mach:.2g} T={temperature:.0e} {symmetrisation}"
