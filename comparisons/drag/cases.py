@@ -26,7 +26,9 @@ from . import setup
 SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spline's extent
 # is 2.8 Plummer-equivalent lengths (spf.gravity.softening, GADGET's convention)
 
-# Issue 24 item 3's further axes, one value each: Monaghan's viscosity halved one parameter at a
+# Issue 24 item 3's further axes, one value each (axes the run code need not know: a run off
+# their defaults is not one of the paper's models for drag_decelerating's per-run Table info
+# rows, and the tier rows judge it): Monaghan's viscosity halved one parameter at a
 # time (hydra's form at v4.0 is uncertain), and the paper's 72 kpc read as the spline's extent
 # (Plummer-equivalent 72 / 2.8 kpc) rather than as the Plummer-equivalent length. Held back
 # from the tier until a rebuild has the CPU for their 54 runs (docs/design.md, "ablation").
@@ -44,12 +46,6 @@ ABLATION_AXES = {
     "density_estimate": ("symmetrised", "gather"),
     "viscosity_density": ("arithmetic", "geometric", "harmonic"),
     "tc92_pairs": setup.TC92_PAIRS,
-    # Issue 24 items 2-3, axes whose runs the run code need not know (their runs are not the
-    # paper's models for drag_decelerating's per-run Table info rows; the tier rows judge them).
-    # The h-response experiment (comparisons.drag.h_response): twice the step, so the clump
-    # approaches twice as far per hydra h update (h lags), and h solved every step (no lag).
-    "courant": (Hydro.courant, 2.0 * Hydro.courant),
-    "smoothing": ("hydra", "exact"),
 }
 # The tier's axes the run code names (setup.ABLATION_OPTIONS: a run off their defaults is still
 # one of the paper's models for its own Table rows); the rest are tier definitions only.
@@ -215,29 +211,27 @@ def fixed_tiers(params_class):
         "quick": {"quick: Mach 1 arithmetic, 0.3 Mpc": {"travel_mpc": 0.3,
                                                          "compare_with_paper": False}},
         "full": fixed_full_cases(params_class),
-        "ablation": h_response_first(ablation_cases(FIXED_CLAIM_MODELS, params_class),
-                                     params_class),
+        "ablation": merged({**ablation_cases(FIXED_CLAIM_MODELS, params_class),
+                            **h_response_cases()}, params_class),
     }
 
 
-# The h-response experiment (comparisons.drag.h_response) takes set 5 in all four means at its
-# settings; the ablation's claim models hold three, so geometric is added at each setting.
-H_RESPONSE_SETTINGS = ({"courant": ABLATION_AXES["courant"][1]},
-                       {"smoothing": ABLATION_AXES["smoothing"][1]})
+# The h-response experiment (comparisons.drag.h_response): set 5 in all four means at twice the
+# step (the clump approaches twice as far per hydra h update, so h lags) and with h solved every
+# step (no lag). Its own case list, not ablation axes: only set 5 enters it.
+H_RESPONSE_SETTINGS = ({"courant": 2.0 * Hydro.courant}, {"smoothing": "exact"})
 
 
-def h_response_first(ablation, params_class):
-    """The ablation's cases with the h-response experiment's first (its settings' runs and
-    set 5 geometric at each), so an interrupted tier has the experiment whole."""
-    geometric = {"symmetrisation": "geometric", "temperature_k": PRIMARY_T,
-                 "velocity_kms": velocity(1.0, PRIMARY_T)}
-    first = {}
+def h_response_cases():
+    """Set 5 (Mach 1, PRIMARY_T) in every mean at each H_RESPONSE_SETTINGS, three realisations;
+    its defaults are the full tier's set 5."""
+    out = {}
     for setting in H_RESPONSE_SETTINGS:
-        label = setting_label(setting)
-        first.update({name: overrides for name, overrides in ablation.items()
-                      if name.startswith(label + " |")})
-        first.update(realised(f"{label} | set5 geometric", {**geometric, **setting}))
-    return merged({**first, **ablation}, params_class)
+        for name in SYMMETRISATIONS:
+            out.update(realised(f"h-response {setting_label(setting)} | set5 {name}", {
+                "symmetrisation": name, "temperature_k": PRIMARY_T,
+                "velocity_kms": velocity(1.0, PRIMARY_T), **setting}))
+    return out
 
 
 def decelerating_tiers(params_class):

@@ -4,8 +4,8 @@ the hot gas's smoothing lengths keep pace with the approaching clump ("pinning")
 The lead: a hot particle's h shrinks as the clump approaches, fast enough to hold the clump at
 the edge of the particle's own kernel, so contact needs r < 2 h_min whatever the mean of h the
 force uses; the paper's "suddenly sees many more than N_SPH neighbours" presupposes a lag.
-Settings (ablation axes in comparisons.drag.cases, set 5 at T = 1e8 K, Mach 1, all four means,
-three realisations each):
+Settings (comparisons.drag.cases.H_RESPONSE_SETTINGS, set 5 at T = 1e8 K, Mach 1, all four
+means, three realisations each):
 
 - the defaults (courant 0.3, hydra's per-step h update);
 - courant x2: twice the step, so the clump approaches twice as far per h update and h lags;
@@ -41,11 +41,13 @@ PREFIX = "h-response"
 
 
 def _setting_models(models, params_class, overrides):
+    """(the models at the ablation's default setting with ``overrides``, set 5 among them)."""
     axes = tuple(cases.ABLATION_AXES)
-    wanted = tuple((key, overrides.get(key, value))
-                   for key, value in runs.default_setting(params_class, axes))
-    group = [m for m in models if runs.setting(m.params, axes) == wanted]
-    return group, fixed_rows.set5_models(group, params_class, axes).get(cases.PRIMARY_T, {})
+    group = [m for m in models if runs.setting(m.params, axes)
+             == runs.default_setting(params_class, axes)
+             and all(m[key] == value for key, value in overrides.items())]
+    free = axes + tuple(overrides)  # the setting's keys may differ from the defaults
+    return group, fixed_rows.set5_models(group, params_class, free).get(cases.PRIMARY_T, {})
 
 
 def _mean_and_error(values):
@@ -69,8 +71,7 @@ def measure(models, params_class):
         group, set5 = _setting_models(models, params_class, overrides)
         if set(MEANS) - set(set5):
             continue
-        scatter = fixed_rows.drag_scatter(fixed_rows.set5_models(
-            group, params_class, tuple(cases.ABLATION_AXES)))[0]
+        scatter = fixed_rows.drag_scatter({cases.PRIMARY_T: set5})[0]
         drags = {name: stats.realisation_mean(set5[name].values("drag"),
                                               set5[name].errors("drag"), scatter)[:2]
                  for name in MEANS}
