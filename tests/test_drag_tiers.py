@@ -227,8 +227,7 @@ def test_ablation_cases_span_settings_models_and_realisations():
     both = cases.settings({"a": (1, 2, 3), "b": ("x", "y")}, combinations=({"a": 2, "b": "y"},))
     assert both == [{}, {"a": 2}, {"a": 3}, {"b": "y"}, {"a": 2, "b": "y"}]
     fixed = drag_fixed.tiers()["ablation"]
-    assert len(fixed) == (n_settings * len(cases.FIXED_CLAIM_MODELS)
-                          + len(cases.H_RESPONSE_SETTINGS) * len(SYMMETRISATIONS)) * len(
+    assert len(fixed) == n_settings * len(cases.FIXED_CLAIM_MODELS) * len(
         setup.REALISATION_SEEDS)
     assert {o.get("clump_preparation", "relaxed") for o in fixed.values()} == set(
         setup.CLUMP_PREPARATIONS)

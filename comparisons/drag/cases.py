@@ -116,7 +116,8 @@ def set6_reading_cases():
 
 
 def fixed_full_cases(params_class):
-    """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most."""
+    """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most; then
+    the experiments of issue 24 (the h-response, set 6 under each reading)."""
     cases = {}
     for temperature in (PRIMARY_T, ALTERNATIVE_T):
         for name in SYMMETRISATIONS:
@@ -134,7 +135,7 @@ def fixed_full_cases(params_class):
             cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
                 "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
-    return merged({**cases, **set6_reading_cases()}, params_class)
+    return merged({**cases, **h_response_cases(), **set6_reading_cases()}, params_class)
 
 
 def decelerating_full_cases(params_class):
@@ -211,14 +212,13 @@ def fixed_tiers(params_class):
         "quick": {"quick: Mach 1 arithmetic, 0.3 Mpc": {"travel_mpc": 0.3,
                                                          "compare_with_paper": False}},
         "full": fixed_full_cases(params_class),
-        "ablation": merged({**ablation_cases(FIXED_CLAIM_MODELS, params_class),
-                            **h_response_cases()}, params_class),
+        "ablation": ablation_cases(FIXED_CLAIM_MODELS, params_class),
     }
 
 
 # The h-response experiment (comparisons.drag.h_response): set 5 in all four means at twice the
 # step (the clump approaches twice as far per hydra h update, so h lags) and with h solved every
-# step (no lag). Its own case list, not ablation axes: only set 5 enters it.
+# step (no lag). An experiment of the full tier, not ablation axes: only set 5 enters it.
 H_RESPONSE_SETTINGS = ({"courant": 2.0 * Hydro.courant}, {"smoothing": "exact"})
 
 
