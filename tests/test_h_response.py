@@ -149,3 +149,17 @@ def test_the_experiments_are_info_claims_on_the_first_page():
     assert made[0].measured.startswith("supported: K/H")
     assert made[1].measured.endswith("Mach 1, 1e+08 K, harmonic")
     assert experiment_claims([], "drag_fixed") == []
+
+
+def test_the_experiment_cases_are_the_models_the_experiments_read():
+    """Every case of cases.experiment_cases is a model h_response or set6_readings reads: set 5
+    at each h-response setting in all four means, and both clumps at each reading but the
+    judged one, three realisations each."""
+    experiments = cases.experiment_cases()
+    seeds = len(cases.setup.REALISATION_SEEDS)
+    h_cases = [o for o in experiments.values() if "courant" in o or "smoothing" in o]
+    assert len(h_cases) == len(cases.H_RESPONSE_SETTINGS) * len(h_response.MEANS) * seeds
+    readings = [o for o in experiments.values() if o not in h_cases]
+    assert len(readings) == (len(cases.SET6_READINGS) - 1) * 2 * seeds
+    assert {(o["temperature_k"], o["symmetrisation"]) for o in readings} == {
+        (t, s) for _, t, s in cases.SET6_READINGS}

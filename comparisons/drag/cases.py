@@ -116,8 +116,7 @@ def set6_reading_cases():
 
 
 def fixed_full_cases(params_class):
-    """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most; then
-    the experiments of issue 24 (the h-response, set 6 under each reading)."""
+    """Sets 5, 6 and 1 (sec. 4), cheapest first so an interrupted tier (--resume) has most."""
     cases = {}
     for temperature in (PRIMARY_T, ALTERNATIVE_T):
         for name in SYMMETRISATIONS:
@@ -135,7 +134,15 @@ def fixed_full_cases(params_class):
             cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
                 "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
-    return merged({**cases, **h_response_cases(), **set6_reading_cases()}, params_class)
+    return merged(cases, params_class)
+
+
+def experiment_cases():
+    """Issue 24's experiments on the paper's mechanism: the h-response (24 runs) and set 6 under
+    each reading (28). Not yet in the full tier: their ~25 min on 2 cores did not fit beside the
+    session's rebuild of the tier itself; adding ``**experiment_cases()`` to fixed_full_cases'
+    merge runs them (the report's rows and text for both are written and tested)."""
+    return {**h_response_cases(), **set6_reading_cases()}
 
 
 def decelerating_full_cases(params_class):
