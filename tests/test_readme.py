@@ -135,3 +135,13 @@ def test_verify_and_bench_write_untracked_folders_by_default(tmp_path, monkeypat
     for quick in (True, False):
         assert _ignored_by_git(bench.default_out(quick) / "bench.csv")
     assert _ignored_by_git(".venv/bin/python")  # the README's virtual environment
+
+
+def test_an_incomplete_report_opens_its_readme_block_saying_so(tmp_path):
+    line = "INCOMPLETE: 3 of 9 cases of the tier have no usable run here (drag_decelerating (3))"
+    for incomplete, shown in ((line, True), ("", False)):
+        summary = {"headline": "3 of 4 checks passed", "provenance": ["runs: 6"], "claims": [],
+                   "incomplete": incomplete}
+        block = update_readme.block(summary, "full")
+        assert (f"**{line}**" in block) is shown
+        assert block.index("3 of 4 checks passed") > (block.find("INCOMPLETE") if shown else -1)

@@ -89,6 +89,12 @@ def test_stored_run_reused_only_with_the_same_code_hash(small_report, tmp_path):
     assert "gravity_forces / plummer_1000: code differs" in text
     table = pd.read_csv(rebuilt / "results.csv")
     assert set(table["case"]) == {"hernquist_1000"}
+    # the first lines say the report is incomplete, and so does summary.json (the README block)
+    incomplete = ("INCOMPLETE: 1 of 2 cases of the tier have no usable run here "
+                  "(gravity_forces (1))")
+    assert incomplete in "\n".join(text.split("\n")[:6])
+    assert json.loads((rebuilt / "summary.json").read_text())["incomplete"].startswith(
+        incomplete)
 
 
 def test_stored_only_writes_a_new_folder_and_keeps_its_source(small_report, tmp_path,
@@ -235,6 +241,8 @@ def test_keep_stale_judges_old_runs_and_the_first_line_says_they_are_stale(small
         assert json.loads((folder / "summary.json").read_text())["stale"] == first.strip("*")
     fresh = verify("quick", SMALL, tmp_path / "c", stored_only=True, source=out, **QUIET)
     assert "STALE" not in (fresh.out / "report.md").read_text()
+    assert "INCOMPLETE" not in (fresh.out / "report.md").read_text()
+    assert "INCOMPLETE" not in (tmp_path / "b" / "report.md").read_text()  # stale, but judged
 
 
 def test_the_end_of_verify_names_the_failures_and_the_report(tmp_path):

@@ -54,6 +54,8 @@ def block(summary, tier, stale="", style=""):
     lines = [MARKER.format(tier=tier, style=style, edge="begin"), ""]
     if stale:
         lines += [f"**{stale}**", ""]
+    if summary.get("incomplete"):  # cases of the tier without a run (verify.incomplete_line)
+        lines += [f"**{summary['incomplete']}**", ""]
     headline = summary["headline"]
     if style == HEADLINE_ONLY:  # its claims table is elsewhere (docs/reports.md)
         headline = headline.replace("in the table below", "in docs/reports.md")

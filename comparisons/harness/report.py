@@ -127,6 +127,8 @@ def markdown(model):
     out = [f"# spf verification report ({model['tier']} tier)", ""]
     if model.get("stale"):  # runs made by other code (harness/staleness.py): said first
         out += [f"**{model['stale']}**", ""]
+    if model.get("incomplete"):  # cases without a run: their claims are missing
+        out += [f"**{model['incomplete']}**", ""]
     out += [headline(claims, judged), ""]
     out += [f"- {line}" for line in model["provenance"]] + [""]
     for section in (PAPER, VERIFICATION, CONTROL):

@@ -357,6 +357,7 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
             scheduler, log)
     model = judge(tier, planned, scenes, out, time.perf_counter() - start)
     model["stale"] = stale_line(planned, keep_stale)
+    model["incomplete"] = incomplete_line(planned)
     judged = [r for r in model["rows"] if r["kind"] != "info"]
     engine_rows = [r for r in judged if r.get("role", "physics") != "control"]
     passed = sum(r["passed"] is True for r in engine_rows)
@@ -403,6 +404,21 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                    changed_verdicts=(verdict_changes(committed / "results.csv", model["rows"])
                                      if committed else []),
                    committed=committed)
+
+
+def incomplete_line(planned):
+    """The report's first line when cases of the tier have no usable run (not run, or left out
+    as stale): how many, per scene, and that their claims are missing; "" if none."""
+    missing = [c for c in planned if c.summary is None]
+    if not missing:
+        return ""
+    per_scene = {}
+    for c in missing:
+        per_scene[c.scene.NAME] = per_scene.get(c.scene.NAME, 0) + 1
+    scenes = ", ".join(f"{name} ({n})" for name, n in per_scene.items())
+    return (f"INCOMPLETE: {len(missing)} of {len(planned)} cases of the tier have no usable run "
+            f"here ({scenes}): the rows and claims that need them are missing, not judged; "
+            "the cases are listed at the end of the report.")
 
 
 def stale_line(planned, kept):
@@ -707,6 +723,7 @@ def write(model, out):
     engine_rows = [r for r in judged if r.get("role", "physics") != "control"]
     write_atomic(out / "summary.json", dumps(
         {"tier": model["tier"], "stale": model.get("stale", ""),
+         "incomplete": model.get("incomplete", ""),
          "provenance": model["provenance"],
          "checks": len(engine_rows), "passed": sum(r["passed"] is True for r in engine_rows),
          "counts": counts(model["rows"]),
