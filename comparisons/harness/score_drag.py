@@ -26,9 +26,15 @@ printed a0, as spf verify's tier judges a model (drag.decelerating_rows.table_me
 this run its one realisation: our error is then the fit's alone, where spf's own x1 models pool
 the scatter of three realisations. The rows and their names are those of
 drag_decelerating.metrics that a snapshot series can give, and those of the tier's Table rows.
-Not scored: the remoras and the stacked correlation shell, and the rule on steps after the
-transient, which need the run's own per-step records (drag.run_checks.remora_measurement's
-neighbourhood record).
+
+The remoras and the stacked correlation shell (drag.run_checks.remora_rows): spf's own
+neighbourhood record is made from the snapshots by spf's own measurement
+(spf.terms.GroupNeighbourhoodMeasurement, the scene's radius and bins, one sample per snapshot
+after t = 0), and judged by drag.run_checks.remora_measurement, the criterion spf's runs get.
+The cadence is then the snapshots' (spf's runs sample neighbourhood_samples = 100 times over
+t_end): the row "remoras: sample interval / t_end" states it, and a run sampled more sparsely
+than spf's is not the same measurement (the residence test sees fewer samples). Not scored: the
+rule on steps after the transient (it counts the run's own steps, which snapshots do not hold).
 """
 
 import dataclasses
@@ -127,6 +133,46 @@ def clump_motion(particles, mask, box_mpc):
     return centre % box_mpc, velocity, half
 
 
+def neighbourhood_record(series, masks, p):
+    """spf's neighbourhood record (spf.terms.GroupNeighbourhoodMeasurement, as spf's runs make
+    it, with the scene's radius and bins) from the snapshots after t = 0, one sample each."""
+    from spf.terms import GroupNeighbourhoodMeasurement
+
+    from ..drag import setup
+
+    later = [(s, mask) for s, mask in zip(series, masks) if s.time > 0.0]
+    spec = dataclasses.replace(setup.neighbourhood(p), times=tuple(s.time for s, _ in later))
+    measurement = GroupNeighbourhoodMeasurement(spec, None)
+    for s, mask in later:
+        particles = s.particles.copy()
+        particles.group = np.where(mask, setup.CLUMP, setup.MEDIUM).astype(np.int32)
+        measurement.record(SimpleNamespace(time=s.time, particles=particles, box=s.box))
+    return measurement.result()
+
+
+def remora_rows_for(record, p, h_clump, h_hot, claims):
+    """(the remora and shell rows of drag.run_checks, the window rule, the cadence row, the
+    measurement) from a neighbourhood record, with spf's criterion (DragParams)."""
+    from ..drag import remoras, run_checks
+
+    result = SimpleNamespace(records={"neighbourhood": record})
+    remora, _ = run_checks.remora_measurement(result, p, h_clump, h_hot, p.transient_fraction)
+    times = record["time"]
+    interval = float(np.median(np.diff(times))) / p.t_end if len(times) > 1 else float("nan")
+    window_rule = checks_module.lower_bound(
+        "run length: samples in the remora window", remora["window_samples"],
+        remoras.MIN_WINDOW_SAMPLES, "samples",
+        "two per correlation block: comparisons.drag.run_checks")
+    remoras_claimed = claims and p.number_density_factor == 1 and p.mass_density_factor == 1
+    rows = [*run_checks.remora_rows(remora, p),
+            checks_module.info("remoras: sample interval / t_end", interval, "",
+                               f"the snapshots' cadence ({len(times)} samples after t = 0); "
+                               f"spf's runs: 1/{p.neighbourhood_samples}"),
+            window_rule if remoras_claimed else checks_module.unjudged(
+                window_rule, "this run's remoras are not judged")]
+    return rows, remora
+
+
 def table_rows_for(scene, p, fits, h):
     """The paper's Table rows for this run as drag_decelerating.metrics makes them: every column
     of scene.table_comparison as an info row (a run's own Table rows are not verdicts), under the
@@ -174,10 +220,85 @@ def _params(scene, overrides, time):
     return p
 
 
+def judged_rows(scene, p, measured):
+    """(rows, fits, remora measurement) of a measured series (the dict score_drag_series makes
+    and score_drag_reduced stores): the rows of drag_decelerating.metrics that snapshots give,
+    the remoras and the shell, and the model's Table rows."""
+    from ..drag import analysis, run_checks, setup
+
+    mpc = drag_law.MEGAPARSEC
+    times, centres, velocity = measured["time"], measured["centre"], measured["velocity"]
+    h_clump, h_hot, h_ij = measured["h_clump"], measured["h_hot"], measured["h_ij"]
+    keep = times >= p.transient_fraction * times[-1]
+    readings = _readings()
+    fits = [(name, analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0))
+            for name, a0, _ in readings]
+    steps = analysis.minimum_image(np.diff(centres[keep], axis=0), p.box_mpc)
+    travel = float(np.linalg.norm(steps.sum(axis=0))) if len(steps) else 0.0
+    claims = len(scene.table_rows(p)) > 0
+    clump = measured["clump_density_end"]
+    state = SimpleNamespace(
+        particles=SimpleNamespace(density=clump, group=np.full(len(clump), setup.CLUMP)),
+        records={"clump": {"half_mass_radius": measured["half_mass_radius"][[0, -1]]}})
+    length_rule = checks_module.lower_bound(
+        "run length: clump travel after the transient / h_ij",
+        travel / run_checks.arithmetic_h_ij(h_clump, h_hot), run_checks.MIN_TRAVEL_HIJ, "",
+        "the medium crosses the 2 x 2 h_ij interaction region once: comparisons.drag.run_checks")
+    rows = [checks_module.upper_bound("clump slows down (V_end / V_0)",
+                                      velocity[-1, 0] / p.velocity_kms, 1.0, "",
+                                      "physics: drag decelerates")]
+    rows += [checks_module.info(name, fit.radius / mpc, "Mpc", how, fit.radius_error / mpc)
+             for (name, fit), (_, _, how) in zip(fits, readings)]
+    rows += [checks_module.info("h_clump", h_clump, "Mpc", "measured: median over the clump"),
+             checks_module.info("h_hot", h_hot, "Mpc", "measured: median, > 0.5 Mpc from clump"),
+             checks_module.info("h_ij", h_ij, "Mpc", f"{p.symmetrisation} mean of the two "
+                                "(kernel: the larger, comparisons.drag.analysis.pair_length)"),
+             checks_module.info("Mach", float(setup.mach(p)), "", "V / V_s, eq. 3"),
+             checks_module.info("V", p.velocity_kms, "km/s", "initial"),
+             checks_module.info("T_hot", p.temperature_k, "K", "imposed"),
+             checks_module.info("V_end / V_0", velocity[-1, 0] / p.velocity_kms, "",
+                                "how far the clump slowed"),
+             *run_checks.clump_state_rows(state, p),
+             length_rule if claims else checks_module.unjudged(
+                 length_rule, "this run claims no paper measurement")]
+    remora_rows, remora = remora_rows_for(measured["neighbourhood"], p, h_clump, h_hot, claims)
+    rows += remora_rows
+    rows += table_rows_for(scene, p, fits, {"h_clump": h_clump, "h_hot": h_hot, "h_ij": h_ij})
+    rows += model_rows(scene, p, rows)
+    return rows, fits, remora
+
+
+def summarised(p, code, rows, fits, remora, measured, notes):
+    """(rows with the code as their case, the summary metrics.json holds) of a judged series."""
+    from ..drag import setup
+
+    mpc, kms = drag_law.MEGAPARSEC, setup.UNITS.velocity_cm_s
+    case = code_label(code)
+    rows = [dataclasses.replace(r, case=case) for r in rows]
+    times = measured["time"]
+    samples = len(measured["neighbourhood"]["time"])
+    summary = {"scene": SCENE, "case": case, "checks": [c.row() for c in rows], "code": code,
+               "notes": notes + [f"remoras and the correlation shell from {samples} snapshots "
+                                 f"after t = 0 (spf's runs: {p.neighbourhood_samples} "
+                                 "samples); the rule on steps after the transient needs the "
+                                 "run's own steps: not scored from snapshots"],
+               "remora": remora, "parameters": params_dict(p),
+               "fit": {name: {"radius_mpc": f.radius / mpc,
+                              "radius_error_mpc": f.radius_error / mpc,
+                              "initial_velocity_kms": f.initial_velocity / kms,
+                              "residual_rms_kms": f.residual_rms / kms}
+                       for name, f in fits},
+               "fit_start_time": float(times[times >= p.transient_fraction * times[-1]][0]),
+               "judged_checks": sum(c.judged for c in rows),
+               "passed": checks_module.all_passed(rows)}
+    return rows, summary
+
+
 def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None, code=None,
                       code_version=None, units=None, overrides=None):
-    """(scene, p, motion, checks, summary) of a drag_decelerating snapshot series."""
-    from ..drag import analysis, run_checks, setup
+    """(scene, p, motion, checks, summary, measured) of a drag_decelerating snapshot series;
+    ``measured`` is what judged_rows reads (and score_drag_reduced stores)."""
+    from ..drag import analysis, setup
 
     scene = get_scene(SCENE)
     if resolution is not None:
@@ -235,63 +356,22 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
         final.notes.append(f"{final.label}: smoothing lengths are the scene's, (1/2)(3 N_SPH "
                            f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}, and at least h_min = "
                            f"{p.h_min_kpc:g} kpc as spf's hydra smoothing keeps them")
-    mpc = drag_law.MEGAPARSEC
-    readings = _readings()
-    fits = [(name, analysis.deceleration_fit(times[keep], velocity[keep, 0], p, a0=a0))
-            for name, a0, _ in readings]
     h_clump, h_hot, h_ij = analysis.smoothing_lengths(particles, centres[-1], p)
-    steps = analysis.minimum_image(np.diff(centres[keep], axis=0), p.box_mpc)
-    travel = float(np.linalg.norm(steps.sum(axis=0))) if len(steps) else 0.0
-    claims = len(scene.table_rows(p)) > 0
-    state = SimpleNamespace(particles=particles, records={"clump": {
-        "half_mass_radius": np.array([motion[0][2], motion[-1][2]])}})
-    length_rule = checks_module.lower_bound(
-        "run length: clump travel after the transient / h_ij",
-        travel / run_checks.arithmetic_h_ij(h_clump, h_hot), run_checks.MIN_TRAVEL_HIJ, "",
-        "the medium crosses the 2 x 2 h_ij interaction region once: comparisons.drag.run_checks")
-    rows = [checks_module.upper_bound("clump slows down (V_end / V_0)",
-                                      velocity[-1, 0] / p.velocity_kms, 1.0, "",
-                                      "physics: drag decelerates")]
-    rows += [checks_module.info(name, fit.radius / mpc, "Mpc", how, fit.radius_error / mpc)
-             for (name, fit), (_, _, how) in zip(fits, readings)]
-    rows += [checks_module.info("h_clump", h_clump, "Mpc", "measured: median over the clump"),
-             checks_module.info("h_hot", h_hot, "Mpc", "measured: median, > 0.5 Mpc from clump"),
-             checks_module.info("h_ij", h_ij, "Mpc", f"{p.symmetrisation} mean of the two "
-                                "(kernel: the larger, comparisons.drag.analysis.pair_length)"),
-             checks_module.info("Mach", float(setup.mach(p)), "", "V / V_s, eq. 3"),
-             checks_module.info("V", p.velocity_kms, "km/s", "initial"),
-             checks_module.info("T_hot", p.temperature_k, "K", "imposed"),
-             checks_module.info("V_end / V_0", velocity[-1, 0] / p.velocity_kms, "",
-                                "how far the clump slowed"),
-             *run_checks.clump_state_rows(state, p),
-             length_rule if claims else checks_module.unjudged(
-                 length_rule, "this run claims no paper measurement")]
-    rows += table_rows_for(scene, p, fits, {"h_clump": h_clump, "h_hot": h_hot, "h_ij": h_ij})
-    rows += model_rows(scene, p, rows)
+    measured = {"time": times, "centre": centres, "velocity": velocity,
+                "half_mass_radius": np.array([half for _, _, half in motion]),
+                "h_clump": h_clump, "h_hot": h_hot, "h_ij": h_ij,
+                "clump_density_end": particles.density[masks[-1]],
+                "neighbourhood": neighbourhood_record(series, masks, p)}
+    rows, fits, remora = judged_rows(scene, p, measured)
     if code is not None or code_version is not None:
         final.code = {**final.code, "name": code or final.code["name"],
                       "version": code_version if code_version is not None
                       else final.code["version"], "source": "the command line"}
-    case = code_label(final.code)
-    rows = [dataclasses.replace(r, case=case) for r in rows]
-    summary = {"scene": SCENE, "case": case, "checks": [c.row() for c in rows],
-               "code": final.code, "time": final.time, "n_particles": final.particles.n,
-               "snapshots": [s.files for s in series], "clump_ids": id_source,
-               "units": final.units,
-               "notes": [n for s in series for n in s.notes]
-                        + ["the remoras, the stacked correlation shell and the rule on steps "
-                           "after the transient need the run's own per-step records: not "
-                           "scored from snapshots"],
-               "parameters": params_dict(p),
-               "fit": {name: {"radius_mpc": f.radius / mpc, "radius_error_mpc":
-                              f.radius_error / mpc,
-                              "initial_velocity_kms": f.initial_velocity / setup.UNITS.velocity_cm_s,
-                              "residual_rms_kms": f.residual_rms / setup.UNITS.velocity_cm_s}
-                       for name, f in fits},
-               "fit_start_time": float(times[keep][0]),
-               "judged_checks": sum(c.judged for c in rows),
-               "passed": checks_module.all_passed(rows)}
-    return scene, p, (times, velocity, fits), rows, summary
+    notes = [n for s in series for n in s.notes]
+    rows, summary = summarised(p, final.code, rows, fits, remora, measured, notes)
+    summary.update(time=final.time, n_particles=final.particles.n,
+                   snapshots=[s.files for s in series], clump_ids=id_source, units=final.units)
+    return scene, p, (times, velocity, fits), rows, summary, measured
 
 
 def figure(path, p, motion, summary, stamp):
@@ -338,7 +418,7 @@ def score_drag(paths, out=None, *, overwrite=False, **options):
     out = Path(out) if out is not None else Path("runs") / f"score_{SCENE}"
     if problem := output_path_problem(out):
         raise SceneError(problem)
-    scene, p, motion, rows, summary = score_drag_series(paths, **options)
+    scene, p, motion, rows, summary, _ = score_drag_series(paths, **options)
     code = summary["code"]
     stamp = (f"{code_label(code)}" + (f" ({code['revision']})" if code["revision"] else "")
              + f" | N = {summary['n_particles']} | t = {summary['time']:.4g} | scored by spf "
