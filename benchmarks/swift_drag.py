@@ -175,6 +175,34 @@ def run_swift(binary, folder, threads, nice):
     return wall, cpu, steps
 
 
+SCHEME_LABELS = {"minimal": "SWIFT minimal", "sphenix": "SWIFT SPHENIX"}
+
+
+def reduce_run(folder, case, scheme, destination):
+    """Score the run's series (spf's initial file first: its GroupIDs name the clump) and store
+    the reduced series, SWIFT's used parameters and the run's cost beside it."""
+    from comparisons.harness.score_drag import score_drag_series
+    from comparisons.harness.score_drag_reduced import write_reduced
+
+    scene = get_scene(SCENE)
+    overrides = drag_cases.decelerating_full_cases(scene.Params)[case]
+    paths = [folder / "ic.hdf5", *sorted(folder.glob("drag_[0-9][0-9][0-9][0-9].hdf5"))]
+    _, p, _, rows, summary, measured = score_drag_series(paths, overrides=overrides,
+                                                         code=SCHEME_LABELS[scheme])
+    destination.mkdir(parents=True, exist_ok=True)
+    stem = folder_name(case)
+    cost = dict(line.split(" ", 1) for line in (folder / "cost.txt").read_text().splitlines()
+                if line and not line.startswith(("case", "bin")))
+    provenance = {"case": case, "scheme": scheme, "snapshots": len(paths) - 1,
+                  "swift_parameters": f"{stem}.used_parameters.yml",
+                  "cost": {k: float(v) for k, v in cost.items()},
+                  "made_by": "benchmarks/swift_drag.py"}
+    write_reduced(destination / f"{stem}.hdf5", measured, p, summary["code"], provenance)
+    (destination / f"{stem}.used_parameters.yml").write_text(
+        (folder / "used_parameters.yml").read_text())
+    return rows
+
+
 def folder_name(case):
     return case.replace("/", "_").replace(" ", "_")
 
@@ -192,11 +220,20 @@ def main(argv=None):
     parser.add_argument("--nice", type=int, default=10, help="nice level (0: none)")
     parser.add_argument("--write-only", action="store_true",
                         help="write the initial and parameter files, run nothing")
+    parser.add_argument("--reduce", type=Path, metavar="DIR",
+                        help="score each finished run and store its reduced series in "
+                             "DIR/SCHEME/ (reference/peers/drag)")
     args = parser.parse_args(argv)
     binaries = {"minimal": args.swift_minimal, "sphenix": args.swift_sphenix}
     for case in args.cases:
         for scheme in args.schemes:
             folder = args.out / scheme / folder_name(case)
+            if args.reduce is not None:
+                rows = {r.check: r for r in reduce_run(folder, case, scheme,
+                                                       args.reduce / scheme)}
+                print(f"{scheme} {case}: R_eff/h_ij {rows['R_eff / h_ij vs Table 1'].measured:.3g}"
+                      if "R_eff / h_ij vs Table 1" in rows else f"{scheme} {case}: reduced")
+                continue
             if (folder / "cost.txt").exists():
                 print(f"{scheme} {case}: done already ({folder})")
                 continue

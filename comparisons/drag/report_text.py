@@ -11,6 +11,7 @@ from reference import tittley2001 as paper
 from ..common import checks
 from . import ablation
 from . import cases
+from . import cross_code
 from . import decelerating_rows
 from . import fixed_rows
 from . import runs
@@ -277,6 +278,8 @@ def decelerating_discussion(summaries, rows):
         parts.append(text)
     parts.append(_run_length(rows))
     parts.append(_ablation_conclusions(rows, ablation.DECELERATING_CLAIMS))
+    # the paper, spf and SWIFT side by side (issue 25; reference/peers/drag)
+    parts.append(cross_code.markdown(summaries, _params_class(summaries)))
     return _paragraphs(parts)
 
 

@@ -1,0 +1,276 @@
+"""The drag suite's cross-code section (issue 25): the paper, spf and SWIFT on the decelerating
+clump, every number judged by the same rows.
+
+SWIFT's runs are stored as reduced series (reference/peers/drag/SCHEME/*.hdf5, made by
+benchmarks/swift_drag.py from spf's own initial files) and re-judged here by spf's scorer
+(comparisons.harness.score_drag_reduced), so their rows are the ones ``spf score`` gives the
+snapshots; the models' paper rows (Table 1 and 2 means, remoras, the shell) come from
+drag.decelerating_rows.paper_rows, the function spf verify's tier applies to spf's own runs.
+spf's side is its runs at the default setting (arithmetic, the paper's) and, where the tier ran
+them, the x1 models with geometric symmetrisation (R_eff/h_ij only: the paper has no such
+row). eq. 4's coefficient is fitted to each code's x1 models (Mach 1/3, 1, 2) as set 1's is.
+
+Report code only: the scene reads it in its ``discussion`` hook, which the code hash leaves out.
+"""
+
+import functools
+from pathlib import Path
+
+import numpy as np
+
+from reference import tittley2001 as paper
+
+from . import decelerating_rows, fixed_rows, runs, setup, stats
+
+PEER_FOLDER = Path(__file__).resolve().parents[2] / "reference" / "peers" / "drag"
+SCHEMES = {"minimal": "SWIFT minimal", "sphenix": "SWIFT SPHENIX"}
+MACH_LABELS = ("1/3", "1", "2")
+FIGURE = "drag_cross_code.png"
+
+
+@functools.lru_cache(maxsize=None)
+def _peer_summaries(folder):
+    from ..harness.score_drag_reduced import score_reduced
+
+    out = {}
+    for scheme, label in SCHEMES.items():
+        files = sorted((Path(folder) / scheme).glob("*.hdf5"))
+        out[label] = tuple(score_reduced(path)[1] for path in files)
+    return out
+
+
+def peer_summaries(folder=PEER_FOLDER):
+    """{code label: (summary, ...)} of the stored SWIFT runs, each re-judged by spf's scorer."""
+    return {k: list(v) for k, v in _peer_summaries(str(folder)).items() if v}
+
+
+def x1_models(summaries, params_class, symmetrisation="arithmetic"):
+    """{Mach label: Model} of the x1 models at the default setting but ``symmetrisation``."""
+    axes = setup.ABLATION_OPTIONS
+    models = runs.models_of(runs.runs_from(summaries, params_class))
+    return {runs.mach_label(m.params): m for m in models
+            if runs.mach_label(m.params) is not None and m["symmetrisation"] == symmetrisation
+            and m["number_density_factor"] == 1 and m["mass_density_factor"] == 1
+            and runs.defaults_except(m.params, params_class,
+                                     ("velocity_kms", "temperature_k", "symmetrisation"), axes)}
+
+
+def ratio_point(model, scatter):
+    """(R_eff/h_ij mean over the realisations, its error), as the tier's Table rows make it."""
+    r_eff, r_err = decelerating_rows.mean_radius(model, "R_eff", scatter)
+    h_ij = model.mean("h_ij")
+    return r_eff / h_ij, r_err / h_ij
+
+
+def code_column(summaries, params_class, symmetrisation="arithmetic"):
+    """One code's column: per Mach (R_eff/h_ij, error, runs, remoras, V_end/V_0), its judged
+    paper rows (arithmetic only) by name, and eq. 4's coefficient over its x1 models."""
+    x1 = x1_models(summaries, params_class, symmetrisation)
+    scatter, _ = decelerating_rows.radius_scatter(list(x1.values()), "R_eff")
+    points = {}
+    for label, m in x1.items():
+        ratio, error = ratio_point(m, scatter)
+        points[label] = {"ratio": ratio, "error": error, "n": m.n,
+                         "mach": float(np.mean([runs.mach(r.params) for r in m.realisations])),
+                         "remoras": m.values("remoras"),
+                         "v_end": m.mean("V_end / V_0"),
+                         "captured": m.mean("hot particles captured at the last sample"),
+                         "half_mass_end_kpc": m.mean("clump: half-mass radius at the end")}
+    rows = {}
+    if symmetrisation == "arithmetic":
+        models = runs.models_of(runs.runs_from(summaries, params_class))
+        rows = {r.check: r for r in decelerating_rows.paper_rows(
+            [m for m in models if runs.setting(m.params, setup.ABLATION_OPTIONS)
+             == runs.default_setting(params_class, setup.ABLATION_OPTIONS)],
+            params_class, setup.ABLATION_OPTIONS)}
+    use = [p for p in points.values() if np.isfinite(p["ratio"])]
+    a, a_err = stats.fit_power_law_coefficient([p["mach"] for p in use],
+                                               [p["ratio"] for p in use],
+                                               [p["error"] for p in use], -0.5)
+    return {"points": points, "rows": rows, "eq4": (a, a_err)}
+
+
+def columns(summaries, params_class, folder=PEER_FOLDER):
+    """{code label: column} for spf (each symmetrisation run) and each stored SWIFT scheme."""
+    out = {"spf arithmetic": code_column(summaries, params_class)}
+    geometric = code_column(summaries, params_class, "geometric")
+    if geometric["points"]:
+        out["spf geometric"] = geometric
+    for label, peer in peer_summaries(folder).items():
+        out[label] = code_column(peer, params_class)
+    return out
+
+
+def _table_row(label):
+    return f"R_eff / h_ij vs Table 1, Mach {label}, x1"
+
+
+CLAIMS = (  # (what the paper says, the judged row's name)
+    *((f"Table 1, Mach {label}: R_eff/h_ij = {paper.table_row(1, label, 1).r_eff_over_h_ij[0]}",
+       _table_row(label)) for label in MACH_LABELS),
+    ("remoras at Mach 1/3: 44 (within a factor "
+     f"{fixed_rows.REMORA_COUNT_FACTOR:g})", "remoras at Mach 1/3: log10 of the count (factor "
+     f"{fixed_rows.REMORA_COUNT_FACTOR:g})"),
+    ("correlation shell at Mach 1/3: 100x overabundant",
+     "correlation shell at Mach 1/3: log10 of the overabundance"),
+)
+
+
+def verdict(column, name):
+    """True / False where the row was judged, None where it was not measured or not judged."""
+    row = column["rows"].get(name)
+    if row is None or not row.judged or not np.isfinite(row.measured):
+        return None
+    return bool(row.passed)
+
+
+def eq4_verdict(column):
+    a, a_err = column["eq4"]
+    if not np.isfinite(a_err):
+        return None
+    return bool(abs(a - paper.EQ4_COEFFICIENT.value)
+                <= np.hypot(a_err, paper.EQ4_COEFFICIENT.error))
+
+
+def kind_of_miss(spf, peers):
+    """What a claim's verdicts imply: spf-specific, SPH-generic (hydra-specific), or neither."""
+    known = [v for v in peers if v is not None]
+    if spf is None or not known:
+        return "not decidable here (not measured in every code)"
+    if spf and all(known):
+        return "reproduced by spf and SWIFT"
+    if not spf and all(known):
+        return "spf-specific: SWIFT reproduces it"
+    if not spf and not any(known):
+        return ("missed by every scheme here: SPH-generic at this resolution, or specific to "
+                "hydra's set-up")
+    if spf and not any(known):
+        return "SWIFT-specific: spf reproduces it, SWIFT does not"
+    return "scheme-dependent: the SWIFT schemes disagree"
+
+
+def sentences(cols):
+    """The claims SWIFT reproduces and misses, and what each miss implies, from the verdicts."""
+    peers = [label for label in cols if label.startswith("SWIFT")]
+    if not peers:
+        return ""
+    spf = cols["spf arithmetic"]
+    judged = [(claim, verdict(spf, name), [verdict(cols[p], name) for p in peers])
+              for claim, name in CLAIMS]
+    judged.append((f"eq. 4: a = {paper.EQ4_COEFFICIENT.value} +- "
+                   f"{paper.EQ4_COEFFICIENT.error} across Mach", eq4_verdict(spf),
+                   [eq4_verdict(cols[p]) for p in peers]))
+    word = {True: "reproduced", False: "missed", None: "not measured"}
+    lines = []
+    for claim, mine, theirs in judged:
+        swift = ", ".join(f"{p} {word[v]}" for p, v in zip(peers, theirs))
+        lines.append(f"- {claim}: spf {word[mine]}; {swift}. {kind_of_miss(mine, theirs)}.")
+    reproduced = [c for c, _, t in judged if t and all(v is True for v in t)]
+    missed = [c for c, _, t in judged if t and all(v is False for v in t)]
+    head = (f"SWIFT ({' and '.join(peers)}) reproduces {len(reproduced)} of the paper's "
+            f"{len(judged)} claims judged here"
+            + (f" ({'; '.join(reproduced)})" if reproduced else "")
+            + f" and misses {len(missed)} in every scheme"
+            + (f" ({'; '.join(missed)})" if missed else "") + ".")
+    return head + "\n\n" + "\n".join(lines)
+
+
+def _cell(point):
+    if point is None or not np.isfinite(point["ratio"]):
+        return ""
+    return f"{point['ratio']:.2f} +- {point['error']:.2f} ({point['n']})"
+
+
+def markdown(summaries, params_class, folder=PEER_FOLDER, figure_path=None):
+    """The section's markdown ('' when no SWIFT run is stored); ``figure_path``: the link to
+    ``figure``'s output, shown under the table when given."""
+    cols = columns(summaries, params_class, folder)
+    if len(cols) == 1 or not any(c.startswith("SWIFT") for c in cols):
+        return ""
+    labels = list(cols)
+    head = ("| Mach | paper R_eff/h_ij | " + " | ".join(labels) + " |\n|---|---|"
+            + "---|" * len(labels))
+    body = []
+    for label in MACH_LABELS:
+        value, error = paper.table_row(1, label, 1).r_eff_over_h_ij
+        body.append(f"| {label} | {value} +- {error} | "
+                    + " | ".join(_cell(cols[c]["points"].get(label)) for c in labels) + " |")
+    eq4 = [f"{cols[c]['eq4'][0]:.2f} +- {cols[c]['eq4'][1]:.2f}"
+           if np.isfinite(cols[c]["eq4"][1]) else "" for c in labels]
+    body.append(f"| eq. 4: a | {paper.EQ4_COEFFICIENT.value} +- {paper.EQ4_COEFFICIENT.error} | "
+                + " | ".join(eq4) + " |")
+    remoras = []
+    for c in labels:
+        p = cols[c]["points"].get("1/3")
+        values = p["remoras"] if p else np.array([])
+        remoras.append(", ".join("n/a" if not np.isfinite(v) else f"{v:.0f}" for v in values))
+    body.append("| remoras, Mach 1/3 (per run) | 44 | " + " | ".join(remoras) + " |")
+    shells = [cols[c]["rows"].get("correlation shell at Mach 1/3: log10 of the overabundance")
+              for c in labels]
+    body.append("| shell 1 + xi, Mach 1/3 | 100 | " + " | ".join(
+        f"{10 ** s.measured:.3g}" if s is not None and np.isfinite(s.measured) else "n/a"
+        for s in shells) + " |")
+    body.append("| hot particles captured at the last sample, Mach 1/3 | | " + " | ".join(
+        f"{cols[c]['points']['1/3']['captured']:.3g}" if "1/3" in cols[c]["points"] else ""
+        for c in labels) + " |")
+    body.append("| V_end / V_0, Mach 1/3 | | " + " | ".join(
+        f"{cols[c]['points']['1/3']['v_end']:.3f}" if "1/3" in cols[c]["points"] else ""
+        for c in labels) + " |")
+    body.append("| clump half-mass radius at the end [kpc], Mach 1/3 | | " + " | ".join(
+        f"{cols[c]['points']['1/3']['half_mass_end_kpc']:.2f}" if "1/3" in cols[c]["points"]
+        else "" for c in labels) + " |")
+    intro = ("### spf beside SWIFT on the decelerating clump (issue 25)\n\n"
+             "SWIFT 2026.04 ran spf's own initial files of the x1 models (the relaxed clump in "
+             "the glass), minimal SPH and SPHENIX, with self-gravity, spf's units, softening "
+             "and h floor, 52 neighbours and spf's Courant factor (reference/peers/drag/"
+             "README.md); its snapshots, at spf's neighbourhood cadence (t_end/100), are "
+             "judged by `spf score` with the rows spf's runs get. Cells: R_eff/h_ij (printed "
+             "a0) as the mean of the runs (their number in brackets), with the fit's error "
+             "and the pooled realisation scatter; n/a: no remora window (the clump did not "
+             "travel one residence diameter after the transient).\n\n")
+    shown = (f"\n![R_eff/h_ij against Mach: the paper, spf and SWIFT]({figure_path})\n"
+             if figure_path else "")
+    return intro + head + "\n" + "\n".join(body) + "\n" + shown + "\n" + sentences(cols) + "\n"
+
+
+def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
+    """R_eff/h_ij against Mach for the paper (Table 1, x1), spf and SWIFT, with eq. 4; the
+    path, or None when there is nothing to plot (the signature of a scene's tier_figure)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = columns(summaries, params_class, folder)
+    if not any(c.startswith("SWIFT") for c in cols):
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    table = [(runs.MACH_LABELS[label], *paper.table_row(1, label, 1).r_eff_over_h_ij)
+             for label in MACH_LABELS]
+    ax.errorbar([t[0] for t in table], [t[1] for t in table], [t[2] for t in table], fmt="k*",
+                ms=10, label="paper, Table 1 (x1)")
+    markers = {"spf arithmetic": "o", "spf geometric": "D", "SWIFT minimal": "s",
+               "SWIFT SPHENIX": "^"}
+    for k, (label, col) in enumerate(cols.items()):
+        pts = [p for p in col["points"].values() if np.isfinite(p["ratio"])]
+        shift = 1.0 + 0.03 * (k - 1.5)  # side by side at each Mach
+        ax.errorbar([p["mach"] * shift for p in pts], [p["ratio"] for p in pts],
+                    [p["error"] for p in pts], fmt=markers.get(label, "x"), label=label)
+    mach = np.logspace(-0.6, 0.4, 50)
+    ax.plot(mach, paper.EQ4_COEFFICIENT.value * mach ** -0.5, "k--", lw=0.8,
+            label="eq. 4: 2.4 M^-1/2")
+    ax.axhline(2.0, color="0.6", ls=":", label="R_eff = 2 h_ij")
+    ax.set(xscale="log", yscale="log", xlabel="Mach", ylabel="R_eff / h_ij (printed a0)",
+           title="Decelerating clump (x1): the paper, spf and SWIFT")
+    ax.legend(fontsize=7)
+    peers = peer_summaries(folder)
+    swift = {s["code"].get("revision", "") for group in peers.values() for s in group}
+    mine = {s.get("git_revision") or s.get("revision", "") for s in summaries} - {"", None}
+    fig.text(0.01, 0.005, f"SWIFT 2026.04 ({', '.join(sorted(swift)) or '?'}): minimal SPH "
+             "and SPHENIX, cubic spline, 52 neighbours | spf runs at "
+             f"{', '.join(sorted(mine)) or '?'} | printed a0", fontsize=6, color="0.35")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    path = Path(out_dir) / FIGURE
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
