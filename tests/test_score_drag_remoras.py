@@ -113,3 +113,17 @@ def test_a_reduced_series_rejudges_to_the_same_rows(p, tmp_path):
     # what it keeps: the remora radius at every sample, the shell's reach at the last only
     every, last = score_drag_reduced.kept_radii(p, 0.036, 0.0985)
     assert every < last < setup.NEIGHBOURHOOD_RADIUS_MPC
+
+
+def test_the_count_allows_the_start_s_cleared_sphere_and_no_more(p):
+    full = setup.cost(p).particles
+
+    def series(*counts):
+        return [SimpleNamespace(particles=SimpleNamespace(n=n), label=f"s{k}")
+                for k, n in enumerate(counts)]
+
+    allowance = score_drag.cleared_allowance(p)
+    assert 1 <= allowance < 10  # 0.3 hot particles expected in the 36 kpc sphere
+    assert score_drag.count_problems(p, series(full - 1, full - 1)) == []  # glass seed 2
+    assert score_drag.count_problems(p, series(full - allowance - 1))  # another n_hot
+    assert score_drag.count_problems(p, series(full, full - 1))  # two runs mixed

@@ -62,6 +62,9 @@ MIN_FIT_POINTS = 5
 # The scene launches the clump at exactly (V, 0, 0) (drag.setup.initial_conditions); a file
 # stores it to float32 precision at worst, so 1 % tells a wrong --set velocity_kms from rounding.
 LAUNCH_RELATIVE_TOLERANCE = 0.01
+# The cleared sphere's count is Poisson-like about its mean: 5 deviations (p ~ 3e-7 one-sided)
+# tell a run with another n_hot from a realisation that lost one more particle.
+CLEARED_SIGMAS = 5.0
 
 
 def _readings():
@@ -109,6 +112,38 @@ def clump_ids(snapshots, ids_file=None, group=None):
         raise InputError(f"{first.label}: no particle has GroupIDs = {tag} (the clump's tag; "
                          "--group TAG names another)")
     return np.unique(ids), f"GroupIDs = {tag} in {first.label}"
+
+
+def count_problems(p, series):
+    """The particle count: the same in every snapshot, and the scene's (hot glass plus clump)
+    less at most cleared_allowance(p) hot particles (the start's cleared sphere)."""
+    from ..drag import setup
+
+    full = setup.cost(p).particles
+    counts = sorted({s.particles.n for s in series})
+    lines = []
+    if len(counts) > 1:
+        lines.append("the snapshots hold different particle counts ("
+                     + ", ".join(f"{n:,}" for n in counts) + "): one run's series keeps them all")
+    allowance = cleared_allowance(p)
+    for n in counts:
+        if not full - allowance <= n <= full:
+            lines.append(f"{series[0].label}: holds {n:,} particles, but scene {SCENE} at its "
+                         f"parameters has {full:,} less at most {allowance} cleared from the "
+                         "clump's start (--set the parameters the run had)")
+    return lines
+
+
+def cleared_allowance(p):
+    """How many hot particles the initial conditions may remove within clear_radius_kpc of the
+    clump's start (drag.setup.initial_conditions): the glass's mean number there plus
+    CLEARED_SIGMAS Poisson deviations, at least one (0.3 on average at the paper's set-up;
+    glass seed 2 loses one)."""
+    from ..drag import setup
+
+    volume = 4.0 / 3.0 * np.pi * (p.clear_radius_kpc * setup.KPC) ** 3 / p.box_mpc ** 3
+    mean = setup.hot_particle_count(p) * volume
+    return max(1, int(np.ceil(mean + CLEARED_SIGMAS * np.sqrt(mean))))
 
 
 def clump_motion(particles, mask, box_mpc):
@@ -309,8 +344,9 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
     units = parse_units(units) if isinstance(units, str) or units is None else units
     series = sorted(load_all(paths, units, setup.UNITS), key=lambda s: s.time)
     final = series[-1]
-    problems = geometry_problems(scene, p, final)
-    problems += [line for s in series[:-1] for line in geometry_problems(scene, p, s, "initial")]
+    problems = [line for line in geometry_problems(scene, p, final)
+                + [line for s in series[:-1] for line in geometry_problems(scene, p, s, "initial")]
+                if " particles, but scene " not in line] + count_problems(p, series)
     if problems:
         raise InputError(problems)
     ids, id_source = clump_ids(series, ids, group)
