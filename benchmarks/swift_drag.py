@@ -220,10 +220,27 @@ def main(argv=None):
     parser.add_argument("--nice", type=int, default=10, help="nice level (0: none)")
     parser.add_argument("--write-only", action="store_true",
                         help="write the initial and parameter files, run nothing")
+    parser.add_argument("--figure", type=Path, metavar="PNG",
+                        help="draw comparisons.drag.cross_code.figure from the stored SWIFT "
+                             "runs and spf's runs in --spf-runs, then stop")
+    parser.add_argument("--spf-runs", type=Path, default=Path("reports/full/drag_decelerating"),
+                        help="spf's drag_decelerating run folders (their metrics.json)")
     parser.add_argument("--reduce", type=Path, metavar="DIR",
                         help="score each finished run and store its reduced series in "
                              "DIR/SCHEME/ (reference/peers/drag)")
     args = parser.parse_args(argv)
+    if args.figure is not None:
+        import json
+
+        from comparisons.drag import cross_code
+
+        summaries = [json.loads(path.read_text())
+                     for path in sorted(args.spf_runs.glob("*/metrics.json"))]
+        path = cross_code.figure(summaries, get_scene(SCENE).Params, args.figure.parent)
+        if path is not None and Path(path) != args.figure:
+            Path(path).replace(args.figure)
+        print(f"figure: {args.figure if path else 'nothing to plot'}")
+        return
     binaries = {"minimal": args.swift_minimal, "sphenix": args.swift_sphenix}
     for case in args.cases:
         for scheme in args.schemes:

@@ -227,7 +227,9 @@ def markdown(summaries, params_class, folder=PEER_FOLDER, figure_path=None):
              "judged by `spf score` with the rows spf's runs get. Cells: R_eff/h_ij (printed "
              "a0) as the mean of the runs (their number in brackets), with the fit's error "
              "and the pooled realisation scatter; n/a: no remora window (the clump did not "
-             "travel one residence diameter after the transient).\n\n")
+             "travel one residence diameter after the transient). The figure of these rows "
+             f"against Mach is reference/peers/drag/{FIGURE} (benchmarks/swift_drag.py "
+             "--figure, from the stored runs).\n\n")
     shown = (f"\n![R_eff/h_ij against Mach: the paper, spf and SWIFT]({figure_path})\n"
              if figure_path else "")
     return intro + head + "\n" + "\n".join(body) + "\n" + shown + "\n" + sentences(cols) + "\n"
