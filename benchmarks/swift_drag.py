@@ -215,7 +215,7 @@ def main(argv=None):
     parser.add_argument("--cases", nargs="+", default=["M=1/3 x1"],
                         help="cases of drag_decelerating's full tier")
     parser.add_argument("--schemes", nargs="+", default=list(SCHEMES), choices=SCHEMES)
-    parser.add_argument("--out", type=Path, required=True, help="folder of the runs")
+    parser.add_argument("--out", type=Path, help="folder of the runs (required but with --figure)")
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--nice", type=int, default=10, help="nice level (0: none)")
     parser.add_argument("--write-only", action="store_true",
@@ -241,6 +241,8 @@ def main(argv=None):
             Path(path).replace(args.figure)
         print(f"figure: {args.figure if path else 'nothing to plot'}")
         return
+    if args.out is None:
+        parser.error("--out is required (the folder of the runs)")
     binaries = {"minimal": args.swift_minimal, "sphenix": args.swift_sphenix}
     for case in args.cases:
         for scheme in args.schemes:

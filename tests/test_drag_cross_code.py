@@ -12,7 +12,7 @@ from comparisons.scenes import drag_decelerating
 
 
 def _column(passed_by_name, eq4=(np.nan, np.nan)):
-    rows = {name: SimpleNamespace(judged=True, passed=passed, measured=1.0)
+    rows = {name: SimpleNamespace(judged=True, passed=passed, measured=1.0, expected=2.0)
             for name, passed in passed_by_name.items()}
     return {"points": {}, "rows": rows, "eq4": eq4}
 
@@ -20,7 +20,9 @@ def _column(passed_by_name, eq4=(np.nan, np.nan)):
 def test_the_kind_of_a_miss_follows_the_verdicts():
     assert cross_code.kind_of_miss(True, [True, True]).startswith("reproduced")
     assert cross_code.kind_of_miss(False, [True, True]).startswith("spf-specific")
-    assert cross_code.kind_of_miss(False, [False, False]).startswith("missed by every")
+    assert cross_code.kind_of_miss(False, [False, False], [1, 1, 1]).startswith(
+        "missed by every scheme on the same side")
+    assert "both sides" in cross_code.kind_of_miss(False, [False, False], [-1, 1, 1])
     assert cross_code.kind_of_miss(True, [False, False]).startswith("SWIFT-specific")
     assert cross_code.kind_of_miss(False, [True, False]).startswith("scheme-dependent")
     assert cross_code.kind_of_miss(False, [None, None]).startswith("not decidable")
@@ -38,7 +40,7 @@ def test_the_sentence_counts_what_swift_reproduces_and_misses():
     assert "misses 1 in every scheme" in text
     lines = {line.split(":")[0]: line for line in text.splitlines() if line.startswith("- ")}
     assert "spf-specific" in lines["- Table 1, Mach 1/3"]
-    assert "missed by every scheme" in lines["- Table 1, Mach 1"]
+    assert "missed by every scheme on the same side" in lines["- Table 1, Mach 1"]
     assert "scheme-dependent" in lines["- eq. 4"]  # minimal fits a = 2.4, SPHENIX does not
 
 

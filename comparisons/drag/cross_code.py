@@ -132,8 +132,18 @@ def eq4_verdict(column):
                 <= np.hypot(a_err, paper.EQ4_COEFFICIENT.error))
 
 
-def kind_of_miss(spf, peers):
-    """What a claim's verdicts imply: spf-specific, SPH-generic (hydra-specific), or neither."""
+def side(column, name):
+    """+1 / -1 where the judged row's value lies above / below the paper's, else None."""
+    row = column["rows"].get(name)
+    if verdict(column, name) is None or row.expected is None:
+        return None
+    return 1 if row.measured > row.expected else -1
+
+
+def kind_of_miss(spf, peers, sides=()):
+    """What a claim's verdicts imply: spf-specific, common to every scheme (SPH-generic at
+    this resolution, or hydra-specific), SWIFT-specific, or scheme-dependent; ``sides`` (+1 /
+    -1 per code that missed) tells a common miss from misses on both sides of the paper."""
     known = [v for v in peers if v is not None]
     if spf is None or not known:
         return "not decidable here (not measured in every code)"
@@ -142,8 +152,11 @@ def kind_of_miss(spf, peers):
     if not spf and all(known):
         return "spf-specific: SWIFT reproduces it"
     if not spf and not any(known):
-        return ("missed by every scheme here: SPH-generic at this resolution, or specific to "
-                "hydra's set-up")
+        if len({s for s in sides if s is not None}) > 1:
+            return ("missed by every scheme, but on both sides of the paper's value: "
+                    "scheme-dependent, not a common SPH result")
+        return ("missed by every scheme on the same side: SPH-generic at this resolution, or "
+                "specific to hydra's set-up")
     if spf and not any(known):
         return "SWIFT-specific: spf reproduces it, SWIFT does not"
     return "scheme-dependent: the SWIFT schemes disagree"
@@ -155,18 +168,27 @@ def sentences(cols):
     if not peers:
         return ""
     spf = cols["spf arithmetic"]
-    judged = [(claim, verdict(spf, name), [verdict(cols[p], name) for p in peers])
+    judged = [(claim, verdict(spf, name), [verdict(cols[p], name) for p in peers],
+               [side(cols[c], name) for c in ("spf arithmetic", *peers)])
               for claim, name in CLAIMS]
+
+    def eq4_side(column):
+        a = column["eq4"][0]
+        return None if eq4_verdict(column) is None else (1 if a > paper.EQ4_COEFFICIENT.value
+                                                         else -1)
+
     judged.append((f"eq. 4: a = {paper.EQ4_COEFFICIENT.value} +- "
                    f"{paper.EQ4_COEFFICIENT.error} across Mach", eq4_verdict(spf),
-                   [eq4_verdict(cols[p]) for p in peers]))
+                   [eq4_verdict(cols[p]) for p in peers],
+                   [eq4_side(cols[c]) for c in ("spf arithmetic", *peers)]))
     word = {True: "reproduced", False: "missed", None: "not measured"}
     lines = []
-    for claim, mine, theirs in judged:
+    for claim, mine, theirs, sides in judged:
         swift = ", ".join(f"{p} {word[v]}" for p, v in zip(peers, theirs))
-        lines.append(f"- {claim}: spf {word[mine]}; {swift}. {kind_of_miss(mine, theirs)}.")
-    reproduced = [c for c, _, t in judged if t and all(v is True for v in t)]
-    missed = [c for c, _, t in judged if t and all(v is False for v in t)]
+        lines.append(f"- {claim}: spf {word[mine]}; {swift}. "
+                     f"{kind_of_miss(mine, theirs, sides)}.")
+    reproduced = [c for c, _, t, _ in judged if t and all(v is True for v in t)]
+    missed = [c for c, _, t, _ in judged if t and all(v is False for v in t)]
     head = (f"SWIFT ({' and '.join(peers)}) reproduces {len(reproduced)} of the paper's "
             f"{len(judged)} claims judged here"
             + (f" ({'; '.join(reproduced)})" if reproduced else "")
