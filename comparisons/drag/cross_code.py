@@ -221,12 +221,16 @@ def markdown(summaries, params_class, folder=PEER_FOLDER, figure_path=None):
            if np.isfinite(cols[c]["eq4"][1]) else "" for c in labels]
     body.append(f"| eq. 4: a | {paper.EQ4_COEFFICIENT.value} +- {paper.EQ4_COEFFICIENT.error} | "
                 + " | ".join(eq4) + " |")
-    remoras = []
-    for c in labels:
-        p = cols[c]["points"].get("1/3")
-        values = p["remoras"] if p else np.array([])
-        remoras.append(", ".join("n/a" if not np.isfinite(v) else f"{v:.0f}" for v in values))
-    body.append("| remoras, Mach 1/3 (per run) | 44 | " + " | ".join(remoras) + " |")
+    for label, expected in (("1/3", paper.REMORAS_MACH_THIRD), ("1", paper.REMORAS_MACH_1),
+                            ("2", paper.REMORAS_MACH_2)):
+        remoras = []
+        for c in labels:
+            p = cols[c]["points"].get(label)
+            values = p["remoras"] if p else np.array([])
+            remoras.append(", ".join("n/a" if not np.isfinite(v) else f"{v:.0f}"
+                                     for v in values))
+        body.append(f"| remoras, Mach {label} (per run) | {expected.value} | "
+                    + " | ".join(remoras) + " |")
     shells = [cols[c]["rows"].get("correlation shell at Mach 1/3: log10 of the overabundance")
               for c in labels]
     body.append("| shell 1 + xi, Mach 1/3 | 100 | " + " | ".join(
