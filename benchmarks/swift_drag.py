@@ -203,6 +203,32 @@ def reduce_run(folder, case, scheme, destination):
     return rows
 
 
+def reduce_spf_run(folder, destination):
+    """spf's own run (``spf run drag_decelerating --set output_times=...``) scored from its
+    snapshots and stored reduced, with the run's in-run rows beside it (the known answer the
+    snapshot scorer must give at the run's cadence: tests/test_drag_cross_code.py)."""
+    import json
+
+    from comparisons.harness.score_drag import score_drag_series
+    from comparisons.harness.score_drag_reduced import write_reduced
+
+    run = json.loads((folder / "metrics.json").read_text())
+    overrides = {k: v for k, v in run["parameters"].items() if k != "output_times"}
+    paths = sorted(folder.glob("snapshot_[0-9][0-9][0-9][0-9].hdf5"))
+    _, p, _, rows, summary, measured = score_drag_series(paths, overrides=overrides)
+    destination.mkdir(parents=True, exist_ok=True)
+    write_reduced(destination / "M=1_3_x1.hdf5", measured, p, summary["code"],
+                  {"snapshots": len(paths), "made_by": "benchmarks/swift_drag.py --reduce-spf"})
+    keep = ("remoras", "remoras: window samples", "hot particles captured at the last sample",
+            "correlation shell: 1 + xi at the peak", "correlation shell: radius",
+            "correlation shell: width", "h_clump", "h_hot", "h_ij")
+    (destination / "M=1_3_x1.in_run.json").write_text(json.dumps(
+        {"code_hash": run.get("code_hash", ""), "steps": run["steps"],
+         "rows": {r["check"]: r["measured"] for r in run["checks"] if r["check"] in keep}},
+        indent=1) + "\n")
+    return rows
+
+
 def folder_name(case):
     return case.replace("/", "_").replace(" ", "_")
 
@@ -225,6 +251,9 @@ def main(argv=None):
                              "runs and spf's runs in --spf-runs, then stop")
     parser.add_argument("--spf-runs", type=Path, default=Path("reports/full/drag_decelerating"),
                         help="spf's drag_decelerating run folders (their metrics.json)")
+    parser.add_argument("--reduce-spf", type=Path, nargs=2, metavar=("RUN", "DIR"),
+                        help="store spf's own run RUN (with snapshots at the neighbourhood "
+                             "times) reduced in DIR, with its in-run rows, then stop")
     parser.add_argument("--reduce", type=Path, metavar="DIR",
                         help="score each finished run and store its reduced series in "
                              "DIR/SCHEME/ (reference/peers/drag)")
@@ -240,6 +269,11 @@ def main(argv=None):
         if path is not None and Path(path) != args.figure:
             Path(path).replace(args.figure)
         print(f"figure: {args.figure if path else 'nothing to plot'}")
+        return
+    if args.reduce_spf is not None:
+        rows = {r.check: r.measured for r in reduce_spf_run(*args.reduce_spf)}
+        print(f"spf run: remoras {rows['remoras']}, shell "
+              f"{rows['correlation shell: 1 + xi at the peak']:.4g}")
         return
     if args.out is None:
         parser.error("--out is required (the folder of the runs)")

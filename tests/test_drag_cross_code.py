@@ -57,3 +57,24 @@ def test_the_stored_swift_runs_rejudge_through_spf_s_scorer():
             assert rows["remoras: sample interval / t_end"]["measured"] == pytest.approx(0.01)
     text = cross_code.markdown([], drag_decelerating.Params)
     assert "| Mach | paper R_eff/h_ij | spf arithmetic | SWIFT minimal | SWIFT SPHENIX |" in text
+
+
+def test_spf_s_own_snapshots_give_spf_s_in_run_remoras_and_shell():
+    """Known answer for the snapshot scorer on a real run: spf's M=1/3 x1 run with snapshots at
+    its 100 neighbourhood times (reference/peers/drag/spf, reduced from them) re-judges to the
+    remora count, window and stacked shell the run measured itself during the run."""
+    import json
+
+    from comparisons.harness.score_drag_reduced import score_reduced
+
+    folder = cross_code.PEER_FOLDER / "spf"
+    rows, summary = score_reduced(folder / "M=1_3_x1.hdf5")
+    mine = {r.check: r.measured for r in rows}
+    in_run = json.loads((folder / "M=1_3_x1.in_run.json").read_text())["rows"]
+    for name in ("remoras", "remoras: window samples",
+                 "hot particles captured at the last sample"):
+        assert mine[name] == in_run[name], name
+    for name in ("correlation shell: 1 + xi at the peak", "correlation shell: radius",
+                 "correlation shell: width", "h_hot", "h_ij"):
+        assert mine[name] == pytest.approx(in_run[name], rel=1e-9), name
+    assert summary["case"].startswith("spf")
