@@ -14,7 +14,9 @@ from . import cases
 from . import cross_code
 from . import decelerating_rows
 from . import fixed_rows
+from . import h_response
 from . import runs
+from . import set6_readings
 from . import stats
 from .run_checks import ALTERNATIVE, MIN_BLOCK_OVER_AUTOCORRELATION, MIN_TRAVEL_HIJ
 
@@ -179,7 +181,70 @@ def fixed_discussion(summaries, rows):
                      f"{fixed_rows.REMORA_COUNT_FACTOR:g}.")
     parts.append(_run_length(rows))
     parts.append(_ablation_conclusions(rows, ablation.FIXED_CLAIMS))
+    parts.append(_h_response(summaries))
+    parts.append(_set6_readings(tier))
     return _paragraphs(parts)
+
+
+def _set6_readings(tier):
+    """Set 6 under each reading: a table from the tier rows, and which reading the paper's
+    own numbers support."""
+    prefix = set6_readings.PREFIX + " ["
+    labels = list(dict.fromkeys(name[len(prefix):name.index("]")] for name in tier
+                                if name.startswith(prefix)))
+    if not labels:
+        return ""
+
+    def value(label, what):
+        row = tier.get(f"{set6_readings.PREFIX} [{label}]: {what}")
+        return _g(row.measured) if row is not None and np.isfinite(row.measured) else "-"
+
+    lines = ["| reading | spf compact [dyne] | spf extended [dyne] | compact / extended "
+             "(paper 1.43) | the paper's own drag here / 6.0e35 |", "|---|---|---|---|---|"]
+    for label in labels:
+        lines.append(f"| {label} | {value(label, 'drag, compact')} | "
+                     f"{value(label, 'drag, extended')} | "
+                     f"{value(label, 'drag ratio compact / extended')} | "
+                     f"{value(label, set6_readings.OWN)} |")
+    consistent = set6_readings.consistent_readings({n: r.reference for n, r in tier.items()})
+    ratios = [tier.get(f"{set6_readings.PREFIX} [{label}]: drag ratio compact / extended")
+              for label in labels]
+    above = [label for label, r in zip(labels, ratios) if r is not None and r.measured > 1.0]
+    text = (f"Set 6 under each reading the paper allows (issue 24; info rows, "
+            f"comparisons.drag.set6_readings). The paper's compact drag, 6.0e35 dyne 'found "
+            f"earlier', agrees with its own numbers at that configuration (within "
+            f"{set6_readings.TOLERANCE:.0%}) under "
+            + (", ".join(consistent) if consistent else "no reading tried")
+            + ". In spf the compact clump drags more than the extended one under "
+            + (", ".join(above) if above else "no reading") + ".")
+    return text + "\n\n" + "\n".join(lines)
+
+
+def _h_response(summaries):
+    """The h-response experiment's paragraph and table (comparisons.drag.h_response)."""
+    from ..scenes import drag_fixed
+
+    params_class = drag_fixed.Params
+    models = runs.models_of(ablation.claiming(runs.runs_from(summaries, params_class)))
+    found = h_response.measure(models, params_class)
+    outcome = h_response.verdict(found)
+    if outcome is None:
+        return ""
+    kh, s = (h_response.rise(found, q) for q in ("K/H", "S"))
+    exact = found.get("exact h")
+    bracket = (f" With h solved every step (no lag) K/H is {_g(exact['K/H'][0])} and S "
+               f"{_g(exact['S'][0])}." if exact else "")
+    return (f"The h-response experiment (issue 24; set 5, all four means, criterion fixed "
+            f"before the runs in comparisons.drag.h_response). Doubling the step moves the "
+            f"clump {_g(found['courant x2']['approach'][0])} kpc per h update instead of "
+            f"{_g(found['defaults']['approach'][0])}; against the defaults, the kernel/harmonic "
+            f"ratio moves by {kh:+.2f} and R_eff arithmetic/harmonic by {s:+.2f} standard "
+            f"errors (from {_g(found['defaults']['K/H'][0])} to "
+            f"{_g(found['courant x2']['K/H'][0])}, and from {_g(found['defaults']['S'][0])} to "
+            f"{_g(found['courant x2']['S'][0])}, where R_eff following h_ij would give "
+            f"{_g(found['defaults']['S nominal'][0])}). The pinning lead is **{outcome}** "
+            f"(a rise above {h_response.LEAD_SIGNIFICANCE:g} standard errors supports it)."
+            + bracket + "\n\n" + h_response.markdown(found))
 
 
 def _poisson_sentence(model):
