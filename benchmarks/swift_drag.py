@@ -112,7 +112,8 @@ Gravity:  # the paper's periodic gravity: SWIFT's FMM tree + PM mesh (spf: P3M, 
   theta_cr: 0.7
   eta: {SWIFT_GRAVITY_ETA:g}  # SWIFT's default Gadget-2 criterion (never binding, measured)
   # Plummer-equivalent softening = spf's eps = {p.softening_kpc:g} kpc (spf's spline has
-  # support {SPLINE_CONVENTIONS['gadget']:g} eps, SWIFT's Wendland C2 3 eps; both give -G m/eps at r = 0)
+  # support {SPLINE_CONVENTIONS['gadget']:g} eps, SWIFT's Wendland C2 3 eps; both give
+  # -G m/eps at r = 0)
   max_physical_baryon_softening: {eps_mpc!r}
   comoving_baryon_softening: {eps_mpc!r}
   max_physical_DM_softening: {eps_mpc!r}
@@ -126,7 +127,8 @@ Statistics:
   time_first: 0.
   delta_time: {p.t_end / SNAPSHOT_INTERVALS!r}
 SPH:
-  resolution_eta: {swift_eta(p.n_sph):.6f}  # {p.n_sph} neighbours in the support, as spf and the paper
+  # {p.n_sph} neighbours in the support, as spf and the paper
+  resolution_eta: {swift_eta(p.n_sph):.6f}
   CFL_condition: {CFL_PER_COURANT * p.courant:g}  # = spf's courant {p.courant:g} (h/v_sig)
   # h floor: support {h_min_support * 1e3:g} kpc = spf's 2 h_min ({p.h_min_kpc:g} kpc)
   h_min_ratio: {h_min_ratio!r}
