@@ -8,7 +8,8 @@ by its particle ids: those of ``--ids FILE`` (a text or .npy list), or those tag
 that carries them (spf's initial conditions do; SWIFT does not write GroupIDs, so give spf's
 snapshot_0000 among the series, or --ids). Checked before judging: the box and the particle
 count are the scene's at the given parameters (``--set`` them as the run had them: velocity_kms,
-temperature_k, the density factors, ...), every snapshot holds every clump id, the last
+temperature_k, the density factors, ...; the count less the few hot particles the start's
+cleared sphere removed, count_problems), every snapshot holds every clump id, the last
 snapshot is at the scene's t_end = travel_mpc / velocity_kms (``--time`` sets travel_mpc), a
 snapshot at t = 0 has the clump moving at (velocity_kms, 0, 0), and at least MIN_FIT_POINTS
 snapshots lie after the transient the fit skips.
