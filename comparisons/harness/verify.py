@@ -408,7 +408,7 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
 
 def incomplete_line(planned):
     """The report's first line when cases of the tier have no usable run (not run, or left out
-    as stale): how many, per scene, and that their claims are missing; "" if none."""
+    as stale): how many, per scene, and what that does to the claims; "" if none."""
     missing = [c for c in planned if c.summary is None]
     if not missing:
         return ""
@@ -417,8 +417,8 @@ def incomplete_line(planned):
         per_scene[c.scene.NAME] = per_scene.get(c.scene.NAME, 0) + 1
     scenes = ", ".join(f"{name} ({n})" for name, n in per_scene.items())
     return (f"INCOMPLETE: {len(missing)} of {len(planned)} cases of the tier have no usable run "
-            f"here ({scenes}): the rows and claims that need them are missing, not judged; "
-            "the cases are listed at the end of the report.")
+            f"here ({scenes}): claims resting on them alone are absent, and rows across cases "
+            "are judged on the runs present (the cases are listed at the end of the report).")
 
 
 def stale_line(planned, kept):
