@@ -119,7 +119,7 @@ def test_set6_readings_are_info_rows_and_name_the_consistent_reading():
     assert mine and all(r.kind == "info" for r in mine.values())
     assert len({n.split("]")[0] for n in mine}) == len(cases.SET6_READINGS)
     # the paper's set-5 harmonic drag is 6.0e35: the only reading its numbers make consistent
-    assert set6_readings.consistent_readings({n: r.reference for n, r in rows.items()}) == [
+    assert set6_readings.consistent_readings({n: r.measured for n, r in rows.items()}) == [
         "Mach 1, 1e+08 K, harmonic"]
     ratio = rows["set 6 reading [Mach 1/3, 1e+08 K, arithmetic]: drag ratio compact / extended"]
     assert ratio.measured == pytest.approx(3.3 / 4.0) and ratio.expected == pytest.approx(

@@ -147,7 +147,7 @@ def experiment_claims(rows, scene):
     readings = [r for name, r in tier.items() if name.startswith(set6_readings.PREFIX + " [")]
     if readings:
         consistent = set6_readings.consistent_readings(
-            {name: r["reference"] for name, r in tier.items()})
+            {name: r["measured"] for name, r in tier.items()})
         out.append(from_rows(
             PAPER, "set 6 under each reading: which configuration gives the paper's 6.0e35?",
             [{**r, "kind": "info"} for r in readings], scene,

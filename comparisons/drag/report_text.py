@@ -206,7 +206,7 @@ def _set6_readings(tier):
                      f"{value(label, 'drag, extended')} | "
                      f"{value(label, 'drag ratio compact / extended')} | "
                      f"{value(label, set6_readings.OWN)} |")
-    consistent = set6_readings.consistent_readings({n: r.reference for n, r in tier.items()})
+    consistent = set6_readings.consistent_readings({n: r.measured for n, r in tier.items()})
     ratios = [tier.get(f"{set6_readings.PREFIX} [{label}]: drag ratio compact / extended")
               for label in labels]
     above = [label for label, r in zip(labels, ratios) if r is not None and r.measured > 1.0]

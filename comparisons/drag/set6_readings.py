@@ -103,7 +103,7 @@ def rows(models, params_class):
         own = paper_drag(*key, params_class)
         if own is not None:
             value, source = own
-            within = abs(value / compact_paper - 1.0) <= TOLERANCE
+            within = abs(value / compact_paper - 1.0) <= TOLERANCE  # as consistent_readings
             out.append(checks.info(
                 f"{name}: {OWN}", value
                 / compact_paper, "", f"{source}: {value:.3g} dyne; "
@@ -112,12 +112,9 @@ def rows(models, params_class):
     return out
 
 
-def consistent_readings(references):
-    """The reading labels whose paper-number row says "consistent", from {row name: its
-    reference text} of the tier rows."""
-    out = []
-    for name, reference in references.items():
-        if name.startswith(PREFIX + " [") and name.endswith(OWN):
-            if "; consistent with" in reference:
-                out.append(name[len(PREFIX) + 2:name.index("]")])
-    return out
+def consistent_readings(measured):
+    """The reading labels whose paper-number row is within TOLERANCE of 1 (the test the row's
+    reference states), from {row name: its measured value} of the tier rows."""
+    return [name[len(PREFIX) + 2:name.index("]")] for name, value in measured.items()
+            if name.startswith(PREFIX + " [") and name.endswith(OWN)
+            and abs(value - 1.0) <= TOLERANCE]
