@@ -19,3 +19,66 @@ def test_scene_has_the_contract(name):
     tiers = scene_tiers(scene)
     if tiers is not None:
         assert set(tiers) <= {"quick", "full", "stress", "ablation"}
+
+
+# ---------------------------------------- report companions: report hooks outside the code hash
+
+def _fake_scene(monkeypatch, scene_hooks, companion_hooks):
+    """A scene module and its report companion, registered in sys.modules."""
+    import importlib.machinery
+    import sys
+    import types
+
+    modules = {}
+    for name, hooks in (("fake_scene", scene_hooks), ("fake_scene_report", companion_hooks)):
+        module = types.ModuleType(name)
+        module.__spec__ = importlib.machinery.ModuleSpec(name, None)
+        for hook in hooks:
+            setattr(module, hook, lambda *a, _hook=hook, _where=name: (_hook, _where))
+        monkeypatch.setitem(sys.modules, name, module)
+        modules[name] = module
+    return modules["fake_scene"]
+
+
+def test_a_report_hook_is_found_in_the_scene_or_its_companion(monkeypatch):
+    from comparisons.harness.contract import report_hook
+
+    scene = _fake_scene(monkeypatch, ["discussion"], ["tier_figure"])
+    assert report_hook(scene, "discussion")() == ("discussion", "fake_scene")
+    assert report_hook(scene, "tier_figure")() == ("tier_figure", "fake_scene_report")
+    assert report_hook(scene, "claims") is None
+
+
+def test_a_hook_in_both_or_a_run_hook_in_the_companion_is_refused(monkeypatch):
+    from comparisons.harness.contract import report_hook
+
+    scene = _fake_scene(monkeypatch, ["claims"], ["claims"])
+    with pytest.raises(TypeError, match="both define claims"):
+        report_hook(scene, "claims")
+    with pytest.raises(ValueError, match="'metrics' is not a report hook"):
+        report_hook(scene, "metrics")  # run code stays in the scene, inside its hash
+
+
+@pytest.mark.parametrize("name", scene_names())
+def test_report_companions_are_report_code_only(name):
+    """No registered scene defines a hook twice, and a companion is never part of its scene's
+    code hash (so a hook added there re-judges stored runs instead of invalidating them)."""
+    from comparisons.harness import provenance
+    from comparisons.harness.contract import report_companion, report_hook
+
+    scene = get_scene(name)
+    for hook in provenance.REPORT_HOOKS:
+        report_hook(scene, hook)
+    companion = report_companion(scene)
+    if companion is not None:
+        relative = companion.__file__.split("/comparisons/", 1)[1]
+        assert f"comparisons/{relative}" not in provenance.scene_files(scene.__name__)
+        assert not set(vars(companion)) & {"Params", "metrics", "physics", "initial_conditions"}
+
+
+def test_the_drag_cross_code_figure_is_drawn_by_the_decelerating_companion(tmp_path):
+    from comparisons.harness.contract import report_hook
+
+    draw = report_hook(get_scene("drag_decelerating"), "tier_figure")
+    path = draw([], tmp_path)  # the stored SWIFT series alone
+    assert path is not None and path.exists() and path.stat().st_size > 10_000

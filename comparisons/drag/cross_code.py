@@ -203,9 +203,9 @@ def _cell(point):
     return f"{point['ratio']:.2f} +- {point['error']:.2f} ({point['n']})"
 
 
-def markdown(summaries, params_class, folder=PEER_FOLDER, figure_path=None):
-    """The section's markdown ('' when no SWIFT run is stored); ``figure_path``: the link to
-    ``figure``'s output, shown under the table when given."""
+def markdown(summaries, params_class, folder=PEER_FOLDER):
+    """The section's markdown ('' when no SWIFT run is stored: then ``figure`` draws nothing
+    either)."""
     cols = columns(summaries, params_class, folder)
     if len(cols) == 1 or not any(c.startswith("SWIFT") for c in cols):
         return ""
@@ -254,11 +254,10 @@ def markdown(summaries, params_class, folder=PEER_FOLDER, figure_path=None):
              "a0) as the mean of the runs (their number in brackets), with the fit's error "
              "and the pooled realisation scatter; n/a: no remora window (the clump did not "
              "travel one residence diameter after the transient). The figure of these rows "
-             f"against Mach is reference/peers/drag/{FIGURE} (benchmarks/swift_drag.py "
-             "--figure, from the stored runs).\n\n")
-    shown = (f"\n![R_eff/h_ij against Mach: the paper, spf and SWIFT]({figure_path})\n"
-             if figure_path else "")
-    return intro + head + "\n" + "\n".join(body) + "\n" + shown + "\n" + sentences(cols) + "\n"
+             f"against Mach, {FIGURE}, follows this scene's discussion: drawn from this "
+             "report's runs and the stored SWIFT series whenever the report is built "
+             "(comparisons/scenes/drag_decelerating_report.py).\n\n")
+    return intro + head + "\n" + "\n".join(body) + "\n\n" + sentences(cols) + "\n"
 
 
 def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):

@@ -33,6 +33,7 @@ from ..common import cost
 from ..common.checks import all_passed
 from ..common.jsonio import write_atomic
 from ..common.plotting import save_figure
+from .contract import report_hook
 from .outputs import RunFolder
 from .progress import format_duration
 from .registry import get_scene
@@ -121,10 +122,12 @@ def compare(scene_name, axes, overrides=None, out_dir=None, log=print, overwrite
             for c in checks:
                 rows.append({"point": label, **point, **c.row()})
             summaries.append({**summary, "overrides": {**overrides, **point}})
-        across = scene.tier_checks(summaries) if hasattr(scene, "tier_checks") else []
+        tier_checks, tier_markdown = (report_hook(scene, name)
+                                      for name in ("tier_checks", "tier_markdown"))
+        across = tier_checks(summaries) if tier_checks else []
         ok = ok and all_passed(across)
         rows += [{"point": ACROSS, **c.row()} for c in across]
-        text = scene.tier_markdown(summaries) if hasattr(scene, "tier_markdown") else ""
+        text = tier_markdown(summaries) if tier_markdown else ""
         _write(rows, points, axes, walls, ok, overrides, out, scene_name, text)
     return ok, out
 

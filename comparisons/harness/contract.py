@@ -3,8 +3,16 @@
 A scene is a module in ``comparisons/scenes/`` listed in ``harness/registry.py``. The runner and
 ``spf verify`` call only what this Protocol names; the optional hooks are looked up with
 ``hasattr`` and skipped when absent.
+
+A scene's report hooks (provenance.REPORT_HOOKS) may instead live in its report companion,
+``comparisons/scenes/<module>_report.py``, which the scene does not import: the code hash of a
+scene covers its own file, so a hook added there would invalidate every stored run of the scene,
+while the companion's code is report code and changes only how stored runs are judged and shown.
+``report_hook`` finds a hook in either; a hook defined in both is an error.
 """
 
+import importlib
+import importlib.util
 from typing import Any, Protocol, runtime_checkable
 
 REQUIRED = ("NAME", "DESCRIPTION", "Params", "initial_conditions", "physics", "reference",
@@ -69,3 +77,31 @@ def missing_pieces(scene) -> list:
     """The required names a scene module lacks (a test asserts every registered scene has all)."""
     return [name for name in REQUIRED if not hasattr(scene, name)]
 
+
+
+COMPANION_SUFFIX = "_report"
+
+
+def report_companion(scene):
+    """The scene's report companion module (``<scene module>_report``), or None."""
+    name = scene.__name__ + COMPANION_SUFFIX
+    try:
+        found = importlib.util.find_spec(name)
+    except (ImportError, ValueError):
+        return None
+    return importlib.import_module(name) if found is not None else None
+
+
+def report_hook(scene, name):
+    """The report hook ``name`` of a scene, from the scene or its report companion, or None."""
+    from .provenance import REPORT_HOOKS
+
+    if name not in REPORT_HOOKS:
+        raise ValueError(f"{name!r} is not a report hook; report hooks: "
+                         f"{', '.join(sorted(REPORT_HOOKS))}")
+    companion = report_companion(scene)
+    own, theirs = getattr(scene, name, None), getattr(companion, name, None)
+    if own is not None and theirs is not None:
+        raise TypeError(f"{scene.__name__} and {companion.__name__} both define {name}: "
+                        "a report hook lives in one of them")
+    return own if own is not None else theirs

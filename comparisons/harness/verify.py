@@ -30,6 +30,7 @@ seed counted as two realisations). The report and its default folder are named
 "full+ablation".
 """
 
+import functools
 import json
 import os
 import re
@@ -46,6 +47,7 @@ from ..common.checks import ROLES, from_row, unjudged
 from ..common.jsonio import dumps, plain, write_atomic
 from . import cross_code, report
 from .claims import CONTROL, default_claims
+from .contract import report_hook
 from .provenance import code_hash, revision
 from .registry import get_scene, scene_names
 from .runner import params_dict, resolve_params
@@ -589,18 +591,19 @@ def judge(tier, planned, scenes, out, wall):
             summaries.append(summary)
             rows += [result_row(scene, c, case.name) for c in checks]
         runs += summaries
-        if summaries and hasattr(scene, "tier_checks"):
-            rows += [result_row(scene, c, "tier") for c in scene.tier_checks(summaries)]
-        if summaries and hasattr(scene, "tier_figure"):
-            path = scene.tier_figure(summaries, out)
+        hook = functools.partial(report_hook, scene)  # the scene's or its companion's
+        if summaries and hook("tier_checks"):
+            rows += [result_row(scene, c, "tier") for c in hook("tier_checks")(summaries)]
+        if summaries and hook("tier_figure"):
+            path = hook("tier_figure")(summaries, out)
             if path is not None:
                 runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
                              "out_dir": ".", "figure": Path(path).name})
-        if summaries and hasattr(scene, "tier_markdown"):
-            tables.setdefault(scene.NAME, []).append(scene.tier_markdown(summaries))
+        if summaries and hook("tier_markdown"):
+            tables.setdefault(scene.NAME, []).append(hook("tier_markdown")(summaries))
         scene_rows = [r for r in rows if r["scene"] == scene.NAME]
         if summaries:
-            text = scene.discussion(summaries, scene_rows) if hasattr(scene, "discussion") else ""
+            text = hook("discussion")(summaries, scene_rows) if hook("discussion") else ""
             discussions[scene.NAME] = text or ""
             figures = [s for s in summaries if s.get("figure")]
             if figures:
@@ -612,7 +615,7 @@ def judge(tier, planned, scenes, out, wall):
             judged_runs = [s for s in summaries if s.get("judged", True)
                            and not s.get("control")]
             engine_rows = [r for r in scene_rows if r.get("role") != "control"]
-            made = (scene.claims(judged_runs, engine_rows) if hasattr(scene, "claims")
+            made = (hook("claims")(judged_runs, engine_rows) if hook("claims")
                     else default_claims(scene, engine_rows))
             made += control_claims(scene, [s for s in summaries if s.get("control")],
                                    scene_rows)
