@@ -76,9 +76,11 @@ def test_report_companions_are_report_code_only(name):
         assert not set(vars(companion)) & {"Params", "metrics", "physics", "initial_conditions"}
 
 
-def test_the_drag_cross_code_figure_is_drawn_by_the_decelerating_companion(tmp_path):
+def test_the_decelerating_companion_draws_the_peer_figures(tmp_path):
+    from comparisons.drag import cross_code, remora_sensitivity
     from comparisons.harness.contract import report_hook
 
     draw = report_hook(get_scene("drag_decelerating"), "tier_figure")
-    path = draw([], tmp_path)  # the stored SWIFT series alone
-    assert path is not None and path.exists() and path.stat().st_size > 10_000
+    paths = draw([], tmp_path)  # from the stored SWIFT and spf records alone
+    assert [p.name for p in paths] == [cross_code.FIGURE, remora_sensitivity.FIGURE]
+    assert all(p.stat().st_size > 10_000 for p in paths)

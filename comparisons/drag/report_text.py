@@ -15,6 +15,7 @@ from . import cross_code
 from . import decelerating_rows
 from . import fixed_rows
 from . import h_response
+from . import remora_sensitivity
 from . import runs
 from . import set6_readings
 from . import stats
@@ -345,6 +346,9 @@ def decelerating_discussion(summaries, rows):
     parts.append(_ablation_conclusions(rows, ablation.DECELERATING_CLAIMS))
     # the paper, spf and SWIFT side by side (issue 25; reference/peers/drag)
     parts.append(cross_code.markdown(summaries, _params_class(summaries)))
+    # the remora count against its criterion, on the stored records (issue 24 item 4)
+    parts.append(remora_sensitivity.markdown(remora_sensitivity.sweeps(),
+                                             _params_class(summaries)))
     return _paragraphs(parts)
 
 

@@ -595,10 +595,11 @@ def judge(tier, planned, scenes, out, wall):
         if summaries and hook("tier_checks"):
             rows += [result_row(scene, c, "tier") for c in hook("tier_checks")(summaries)]
         if summaries and hook("tier_figure"):
-            path = hook("tier_figure")(summaries, out)
-            if path is not None:
-                runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
-                             "out_dir": ".", "figure": Path(path).name})
+            drawn = hook("tier_figure")(summaries, out)
+            for path in (drawn if isinstance(drawn, (list, tuple)) else [drawn]):
+                if path is not None:
+                    runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
+                                 "out_dir": ".", "figure": Path(path).name})
         if summaries and hook("tier_markdown"):
             tables.setdefault(scene.NAME, []).append(hook("tier_markdown")(summaries))
         scene_rows = [r for r in rows if r["scene"] == scene.NAME]

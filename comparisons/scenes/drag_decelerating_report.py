@@ -3,11 +3,15 @@ scene's report companion). The scene module holds the hooks that were there when
 runs were made; a hook added here re-judges and redraws those runs without re-running them.
 """
 
-from ..drag import cross_code
+from ..drag import cross_code, remora_sensitivity
 from . import drag_decelerating as scene
 
 
 def tier_figure(summaries, out_dir):
-    """R_eff/h_ij against Mach: the paper, spf and SWIFT (comparisons.drag.cross_code), drawn
-    from this report's runs and the stored SWIFT series; None when no SWIFT run is stored."""
-    return cross_code.figure(summaries, scene.Params, out_dir)
+    """The tier's figures from the stored peer records (reference/peers/drag): R_eff/h_ij
+    against Mach for the paper, spf and SWIFT (comparisons.drag.cross_code), drawn with this
+    report's runs, and the Mach-1/3 remora count against each knob of its criterion
+    (comparisons.drag.remora_sensitivity); none when no SWIFT run is stored."""
+    drawn = [cross_code.figure(summaries, scene.Params, out_dir),
+             remora_sensitivity.figure(remora_sensitivity.sweeps(), scene.Params, out_dir)]
+    return [path for path in drawn if path is not None]
