@@ -134,14 +134,13 @@ def fixed_full_cases(params_class):
             cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
                 "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
-    return merged(cases, params_class)
+    # the experiments last: cases that repeat a model above merge into its run
+    return merged({**cases, **experiment_cases()}, params_class)
 
 
 def experiment_cases():
-    """Issue 24's experiments on the paper's mechanism: the h-response (24 runs) and set 6 under
-    each reading (28). Not yet in the full tier: their ~25 min on 2 cores did not fit beside the
-    session's rebuild of the tier itself; adding ``**experiment_cases()`` to fixed_full_cases'
-    merge runs them (the report's rows and text for both are written and tested)."""
+    """Issue 24's experiments on the paper's mechanism, run in the full tier: the h-response
+    (24 runs) and set 6 under each reading (28)."""
     return {**h_response_cases(), **set6_reading_cases()}
 
 
