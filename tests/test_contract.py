@@ -81,6 +81,7 @@ def test_the_decelerating_companion_draws_the_peer_figures(tmp_path):
     from comparisons.harness.contract import report_hook
 
     draw = report_hook(get_scene("drag_decelerating"), "tier_figure")
-    paths = draw([], tmp_path)  # from the stored SWIFT and spf records alone
+    drawn = draw([], tmp_path)  # from the stored SWIFT and spf records alone
+    paths = [path for path, caption in drawn]
     assert [p.name for p in paths] == [cross_code.FIGURE, remora_sensitivity.FIGURE]
     assert all(p.stat().st_size > 10_000 for p in paths)

@@ -260,6 +260,15 @@ def markdown(summaries, params_class, folder=PEER_FOLDER):
     return intro + head + "\n" + "\n".join(body) + "\n\n" + sentences(cols) + "\n"
 
 
+def _revisions(revisions, shown=2):
+    """The spf revisions for a figure's footer: named when few, counted when many."""
+    if not revisions:
+        return "?"
+    if len(revisions) <= shown:
+        return ", ".join(sorted(revisions))
+    return f"{len(revisions)} revisions (the report's table of runs)"
+
+
 def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
     """R_eff/h_ij against Mach for the paper (Table 1, x1), spf and SWIFT, with eq. 4; the
     path, or None when there is nothing to plot (the signature of a scene's tier_figure)."""
@@ -295,7 +304,7 @@ def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
     mine = {s.get("git_revision") or s.get("revision", "") for s in summaries} - {"", None}
     fig.text(0.01, 0.005, f"SWIFT 2026.04 ({', '.join(sorted(swift)) or '?'}): minimal SPH "
              "and SPHENIX, cubic spline, 52 neighbours | spf runs at "
-             f"{', '.join(sorted(mine)) or '?'} | printed a0", fontsize=6, color="0.35")
+             f"{_revisions(mine)} | printed a0", fontsize=6, color="0.35")
     fig.tight_layout(rect=(0, 0.03, 1, 1))
     path = Path(out_dir) / FIGURE
     fig.savefig(path, dpi=110)

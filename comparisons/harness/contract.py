@@ -55,7 +55,8 @@ OptionalHooks = {
     "METRICS_VERSION": "int, bumped when metrics() gains rows",
     "tier_checks": "tier_checks(summaries) -> [Check]: checks across a tier's cases",
     "tier_markdown": "tier_markdown(summaries) -> str: tables for the report",
-    "tier_figure": "tier_figure(summaries, out_dir) -> path | [path, ...] | None",
+    "tier_figure": "tier_figure(summaries, out_dir) -> path | None, or a list of paths or "
+                   "(path, caption) pairs",
     "case_is_judged": "case_is_judged(overrides) -> bool: False for extra realisations",
     "discussion": "discussion(summaries, rows) -> str: report prose filled from the data",
     "claims": "claims(summaries, rows) -> [harness.claims.Claim]: the report's first page",

@@ -176,8 +176,8 @@ def markdown(model):
         for entry in model.get("figures", []):  # the tier's own figures (tier_figure)
             if (entry.get("figure_only") and entry["scene"] == scene
                     and entry["figure"] not in shown):
-                out += [_figure(entry["figure"], f"{scene}: the tier's figure across its "
-                                                 "cases"), ""]
+                out += [_figure(entry["figure"], entry.get("caption") or
+                                f"{scene}: the tier's figure across its cases"), ""]
         for markdown_text in model["tables"].get(scene, []):
             out += [_folded(markdown_text.strip(), f"{scene}: a table across the cases"), ""]
         scene_judged = [r for r in scene_rows if r["kind"] != "info"]

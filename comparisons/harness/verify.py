@@ -596,10 +596,12 @@ def judge(tier, planned, scenes, out, wall):
             rows += [result_row(scene, c, "tier") for c in hook("tier_checks")(summaries)]
         if summaries and hook("tier_figure"):
             drawn = hook("tier_figure")(summaries, out)
-            for path in (drawn if isinstance(drawn, (list, tuple)) else [drawn]):
+            for item in (drawn if isinstance(drawn, list) else [drawn]):
+                path, caption = item if isinstance(item, tuple) else (item, None)
                 if path is not None:
                     runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
-                                 "out_dir": ".", "figure": Path(path).name})
+                                 "out_dir": ".", "figure": Path(path).name,
+                                 "caption": caption})
         if summaries and hook("tier_markdown"):
             tables.setdefault(scene.NAME, []).append(hook("tier_markdown")(summaries))
         scene_rows = [r for r in rows if r["scene"] == scene.NAME]

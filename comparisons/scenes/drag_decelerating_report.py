@@ -12,6 +12,10 @@ def tier_figure(summaries, out_dir):
     against Mach for the paper, spf and SWIFT (comparisons.drag.cross_code), drawn with this
     report's runs, and the Mach-1/3 remora count against each knob of its criterion
     (comparisons.drag.remora_sensitivity); none when no SWIFT run is stored."""
-    drawn = [cross_code.figure(summaries, scene.Params, out_dir),
-             remora_sensitivity.figure(remora_sensitivity.sweeps(), scene.Params, out_dir)]
-    return [path for path in drawn if path is not None]
+    drawn = [(cross_code.figure(summaries, scene.Params, out_dir),
+              "R_eff/h_ij against Mach (x1 models): the paper's Table 1 and eq. 4, spf and "
+              "SWIFT minimal and SPHENIX, each point the mean of its realisations"),
+             (remora_sensitivity.figure(remora_sensitivity.sweeps(), scene.Params, out_dir),
+              "Remoras at Mach 1/3 against each knob of their criterion, the others at spf's "
+              "defaults (dotted), with the paper's 44 and the tier's factor-2 band")]
+    return [(path, caption) for path, caption in drawn if path is not None]
