@@ -24,15 +24,19 @@ def test_scene_has_the_contract(name):
 # ---------------------------------------- report companions: report hooks outside the code hash
 
 def _fake_scene(monkeypatch, scene_hooks, companion_hooks):
-    """A scene module and its report companion, registered in sys.modules."""
+    """A scene module named fake_scene and its report companion, registered in sys.modules."""
     import importlib.machinery
     import sys
     import types
 
+    from comparisons.harness.contract import COMPANIONS
+
     modules = {}
-    for name, hooks in (("fake_scene", scene_hooks), ("fake_scene_report", companion_hooks)):
+    for name, hooks in (("fake_scene", scene_hooks), (f"{COMPANIONS}.fake_scene",
+                                                       companion_hooks)):
         module = types.ModuleType(name)
         module.__spec__ = importlib.machinery.ModuleSpec(name, None)
+        module.NAME = "fake_scene"
         for hook in hooks:
             setattr(module, hook, lambda *a, _hook=hook, _where=name: (_hook, _where))
         monkeypatch.setitem(sys.modules, name, module)
@@ -45,8 +49,13 @@ def test_a_report_hook_is_found_in_the_scene_or_its_companion(monkeypatch):
 
     scene = _fake_scene(monkeypatch, ["discussion"], ["tier_figure"])
     assert report_hook(scene, "discussion")() == ("discussion", "fake_scene")
-    assert report_hook(scene, "tier_figure")() == ("tier_figure", "fake_scene_report")
+    assert report_hook(scene, "tier_figure")() == ("tier_figure",
+                                                   "comparisons.report_hooks.fake_scene")
     assert report_hook(scene, "claims") is None
+    # a stand-in without a NAME (tests build scenes from SimpleNamespace) has no companion
+    from types import SimpleNamespace
+
+    assert report_hook(SimpleNamespace(discussion=print), "discussion") is print
 
 
 def test_a_hook_in_both_or_a_run_hook_in_the_companion_is_refused(monkeypatch):
@@ -85,3 +94,17 @@ def test_the_decelerating_companion_draws_the_peer_figures(tmp_path):
     paths = [path for path, caption in drawn]
     assert [p.name for p in paths] == [cross_code.FIGURE, remora_sensitivity.FIGURE]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_tier_figures_accept_paths_and_captioned_pairs_and_refuse_the_rest(tmp_path):
+    from types import SimpleNamespace
+
+    from comparisons.harness.verify import tier_figures
+
+    scene = SimpleNamespace(NAME="fake")
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert tier_figures(scene, None) == []
+    assert tier_figures(scene, a) == [(a, None)]
+    assert tier_figures(scene, [a, (b, "b's caption"), None]) == [(a, None), (b, "b's caption")]
+    with pytest.raises(TypeError, match="fake's tier_figure returned"):
+        tier_figures(scene, (a, b))  # two paths in a tuple: ambiguous with (path, caption)

@@ -78,3 +78,9 @@ def test_spf_s_own_snapshots_give_spf_s_in_run_remoras_and_shell():
                  "correlation shell: width", "h_hot", "h_ij"):
         assert mine[name] == pytest.approx(in_run[name], rel=1e-9), name
     assert summary["case"].startswith("spf")
+
+
+def test_the_figure_footer_names_few_revisions_and_counts_many():
+    assert cross_code._revisions(set()) == "?"
+    assert cross_code._revisions({"b", "a"}) == "a, b"
+    assert cross_code._revisions({"a", "b", "c"}).startswith("3 revisions")

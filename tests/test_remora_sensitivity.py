@@ -41,6 +41,21 @@ def test_residence_one_is_the_tier_s_count(stored, radius):
     assert sensitivity.count(record, p.box_mpc, residence, window, 0.5) == len(tier.ids)
 
 
+def test_no_count_past_the_kept_radius_or_in_a_window_the_run_would_refuse(stored):
+    p, _, _, measured = stored
+    h = (measured["h_clump"], measured["h_hot"])
+    record = measured["neighbourhood"]
+    kept = sensitivity.kept_radius_mpc(SPF_RUN)
+    assert np.isnan(sensitivity.criterion_count(record, p, *h, radius=3.2, kept_mpc=kept))
+    assert np.isfinite(sensitivity.criterion_count(record, p, *h, radius=3.0, kept_mpc=kept))
+    # every 10th sample leaves fewer than the run's MIN_WINDOW_SAMPLES in the window
+    assert np.isnan(sensitivity.criterion_count(record, p, *h, cadence=10))
+    assert sensitivity.criterion_count(record, p, *h, cadence=2) == pytest.approx(
+        sensitivity.count(sensitivity.subsampled(record, 2), p.box_mpc, 3.0 * arithmetic_h_ij(*h),
+                          remoras.remora_window(sensitivity.subsampled(record, 2), p.box_mpc,
+                                                6.0 * arithmetic_h_ij(*h), 0.1 * p.t_end), 0.5))
+
+
 def test_looser_knobs_never_count_fewer(stored):
     p, _, _, measured = stored
     h = (measured["h_clump"], measured["h_hot"])
@@ -98,16 +113,40 @@ def test_a_made_up_record_counts_what_each_knob_admits():
     assert sensitivity.count(record, 1e6, 1.0, window, 1.0) == 7 + 4  # and the laggers
     assert sensitivity.count(record, 1e6, 1.0, window, 0.5, residence=0.5) == 7 + 3
     assert len(remoras.count_remoras(record, 1e6, 1.0, window, 0.5).ids) == 7
-    # control: a clump at rest travels nothing, so no window and nothing is counted
-    assert remoras.remora_window(_made_up_record(speed=0.0), 1e6, 2.0) is None
+    # control: gas that only falls behind the clump holds no remora, under either count
+    behind = _made_up_record(riders=0, visitors=0)
+    assert sensitivity.count(behind, 1e6, 1.0, window, 0.5) == 0
+    assert sensitivity.count(behind, 1e6, 1.0, window, 0.5, residence=0.5) == 0
+
+
+def _results(**counts):
+    nan = float("nan")
+    base = {knob: [nan] * len(values) for knob, values in sensitivity.AXES.items()}
+    return [{"counts": {**base, **counts}, "revision": "abc"}]
 
 
 def test_the_table_and_sentence_follow_the_counts():
-    nan = float("nan")
-    base = {knob: [nan] * len(values) for knob, values in sensitivity.AXES.items()}
-    spf = {**base, "comoving": [0.0, 5.0, 30.0, 40.0, 40.0]}
-    text = sensitivity.markdown({"spf arithmetic": [spf]}, drag_decelerating.Params)
+    text = sensitivity.markdown({"spf arithmetic": _results(
+        comoving=[0.0, 5.0, 30.0, 40.0, 80.0], radius=[1.0, 2.0, 3.0, 30.0])},
+        drag_decelerating.Params)
     assert "| co-motion: displacement / clump's | 0.5 (default) | 30.0 (1) |" in text
-    assert "spf arithmetic: 0 to 40 over these criteria" in text
-    assert "only under co-motion: displacement / clump's 0.5, co-motion" in text
+    assert "spf arithmetic (1 run): 30.0 at spf's default; 0.0 (co-motion" in text
+    assert "to 80.0 (co-motion: displacement / clump's 1)" in text
+    # the tier's own test (log10 within log10 2, fixed_rows.remora_count_row) decides "pass"
+    assert ("would pass only under residence radius [h_ij] 3, co-motion: displacement / "
+            "clump's 0.5, co-motion: displacement / clump's 0.75, co-motion: displacement / "
+            "clump's 1") in text
+    assert "(runs: spf arithmetic 1)" in text
     assert sensitivity.markdown({}, drag_decelerating.Params) == ""
+
+
+def test_a_code_without_a_default_window_says_so():
+    text = sensitivity.markdown({"SWIFT minimal": _results(window=[60.0, 70.0, *[float("nan")] * 3])},
+                                drag_decelerating.Params)
+    assert "SWIFT minimal (1 run): no count at spf's default" in text
+    assert "would pass only under window travel [residence diameters] 0.25, window" in text
+
+
+def test_the_tier_factor_is_the_tier_s_rule_at_its_edges():
+    assert sensitivity.within_tier_factor(44.0) and sensitivity.within_tier_factor(88.0 - 1e-9)
+    assert not sensitivity.within_tier_factor(21.9) and not sensitivity.within_tier_factor(0.0)

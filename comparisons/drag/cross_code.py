@@ -256,7 +256,7 @@ def markdown(summaries, params_class, folder=PEER_FOLDER):
              "travel one residence diameter after the transient). The figure of these rows "
              f"against Mach, {FIGURE}, follows this scene's discussion: drawn from this "
              "report's runs and the stored SWIFT series whenever the report is built "
-             "(comparisons/scenes/drag_decelerating_report.py).\n\n")
+             "(comparisons/report_hooks/drag_decelerating.py).\n\n")
     return intro + head + "\n" + "\n".join(body) + "\n\n" + sentences(cols) + "\n"
 
 

@@ -5,7 +5,7 @@ A scene is a module in ``comparisons/scenes/`` listed in ``harness/registry.py``
 ``hasattr`` and skipped when absent.
 
 A scene's report hooks (provenance.REPORT_HOOKS) may instead live in its report companion,
-``comparisons/scenes/<module>_report.py``, which the scene does not import: the code hash of a
+``comparisons/report_hooks/<scene NAME>.py``, which the scene does not import: the code hash of a
 scene covers its own file, so a hook added there would invalidate every stored run of the scene,
 while the companion's code is report code and changes only how stored runs are judged and shown.
 ``report_hook`` finds a hook in either; a hook defined in both is an error.
@@ -80,17 +80,20 @@ def missing_pieces(scene) -> list:
 
 
 
-COMPANION_SUFFIX = "_report"
+COMPANIONS = "comparisons.report_hooks"
 
 
 def report_companion(scene):
-    """The scene's report companion module (``<scene module>_report``), or None."""
-    name = scene.__name__ + COMPANION_SUFFIX
+    """The scene's report companion module (``comparisons/report_hooks/<scene NAME>.py``), or
+    None (also for an object without a NAME, such as a test's stand-in scene)."""
+    name = getattr(scene, "NAME", None)
+    if not isinstance(name, str):
+        return None
     try:
-        found = importlib.util.find_spec(name)
+        found = importlib.util.find_spec(f"{COMPANIONS}.{name}")
     except (ImportError, ValueError):
         return None
-    return importlib.import_module(name) if found is not None else None
+    return importlib.import_module(f"{COMPANIONS}.{name}") if found is not None else None
 
 
 def report_hook(scene, name):
@@ -103,6 +106,6 @@ def report_hook(scene, name):
     companion = report_companion(scene)
     own, theirs = getattr(scene, name, None), getattr(companion, name, None)
     if own is not None and theirs is not None:
-        raise TypeError(f"{scene.__name__} and {companion.__name__} both define {name}: "
+        raise TypeError(f"scene {scene.NAME} and {companion.__name__} both define {name}: "
                         "a report hook lives in one of them")
     return own if own is not None else theirs

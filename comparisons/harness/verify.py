@@ -563,6 +563,24 @@ def verdict_holds(rows):
     return engine and not tally["controls"]["passed_wrongly"]
 
 
+def tier_figures(scene, drawn):
+    """[(path, caption or None)] of what a scene's tier_figure returned: None, a path, or a list
+    of paths and (path, caption) pairs (harness/contract.py); anything else is a TypeError."""
+    items = drawn if isinstance(drawn, list) else [drawn]
+    out = []
+    for item in items:
+        if isinstance(item, tuple) and len(item) == 2 and isinstance(item[1], str):
+            path, caption = item
+        elif item is None or isinstance(item, (str, os.PathLike)):
+            path, caption = item, None
+        else:
+            raise TypeError(f"{scene.NAME}'s tier_figure returned {item!r}: expected None, a "
+                            "path, or a list of paths and (path, caption) pairs")
+        if path is not None:
+            out.append((path, caption))
+    return out
+
+
 def judge(tier, planned, scenes, out, wall):
     """The report model: rows (per case and across cases), claims, discussions, provenance."""
     rows, runs, discussions, tables, notices, claims = [], [], {}, {}, {}, []
@@ -595,13 +613,9 @@ def judge(tier, planned, scenes, out, wall):
         if summaries and hook("tier_checks"):
             rows += [result_row(scene, c, "tier") for c in hook("tier_checks")(summaries)]
         if summaries and hook("tier_figure"):
-            drawn = hook("tier_figure")(summaries, out)
-            for item in (drawn if isinstance(drawn, list) else [drawn]):
-                path, caption = item if isinstance(item, tuple) else (item, None)
-                if path is not None:
-                    runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
-                                 "out_dir": ".", "figure": Path(path).name,
-                                 "caption": caption})
+            for path, caption in tier_figures(scene, hook("tier_figure")(summaries, out)):
+                runs.append({"scene": scene.NAME, "case": "tier", "figure_only": True,
+                             "out_dir": ".", "figure": Path(path).name, "caption": caption})
         if summaries and hook("tier_markdown"):
             tables.setdefault(scene.NAME, []).append(hook("tier_markdown")(summaries))
         scene_rows = [r for r in rows if r["scene"] == scene.NAME]
