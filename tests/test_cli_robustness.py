@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from comparisons.harness import interrupts
+from comparisons.harness import interrupts, progress
 from comparisons.harness.cli import main
 
 # isolated: the contract tests' autouse fixture (each test in its own folder), used here too
@@ -51,7 +51,10 @@ def _interrupt(process):
     except subprocess.TimeoutExpired:
         process.kill()
         raise
-    lines = [line for line in err.splitlines() if line.strip() and not line.startswith("[spf]")]
+    # progress records and the once-per-install compile notice (a fresh clone's first run) are
+    # not messages about the interrupt
+    lines = [line for line in err.splitlines() if line.strip() and not line.startswith("[spf]")
+             and line != progress.COMPILE_NOTICE]
     assert (process.returncode, lines) == (130, [interrupts.MESSAGE]), err
 
 
