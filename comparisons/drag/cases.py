@@ -134,16 +134,13 @@ def fixed_full_cases(params_class):
             cases[f"set1 T={temperature:.0e} M={mach:.3g}"] = {
                 "temperature_k": temperature, "velocity_kms": velocity(mach, temperature),
                 "travel_mpc": 1.2 if mach >= 0.5 else SLOW_TRAVEL_MPC}
-    # the h-response last: cases that repeat a model above merge into its run
-    return merged({**cases, **h_response_cases()}, params_class)
+    # the experiments last: cases that repeat a model above merge into its run
+    return merged({**cases, **experiment_cases()}, params_class)
 
 
 def experiment_cases():
-    """Issue 24's experiments on the paper's mechanism: the h-response (24 runs, in the full
-    tier) and set 6 under each reading (28, not yet: their ~30 min on 2 cores did not fit beside
-    the session's rebuild of the decelerating tier; adding ``**set6_reading_cases()`` to
-    fixed_full_cases' merge runs them, and the report's rows and text for them are written
-    and tested)."""
+    """Issue 24's experiments on the paper's mechanism, run in the full tier: the h-response
+    (24 runs) and set 6 under each reading (28)."""
     return {**h_response_cases(), **set6_reading_cases()}
 
 
