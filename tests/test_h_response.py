@@ -147,7 +147,10 @@ def test_the_experiments_are_info_claims_on_the_first_page():
     made = experiment_claims(rows, "drag_fixed")
     assert [c.verdict for c in made] == ["INFO", "INFO"]
     assert made[0].measured.startswith("supported: K/H")
-    assert made[1].measured.endswith("Mach 1, 1e+08 K, harmonic")
+    # the consistent reading, and set 6's own claim under it (made-up drags 3.3e35 / 4.0e35;
+    # the paper's 6.0e35 / 4.2e35)
+    assert made[1].measured == ("the paper's own numbers give it under Mach 1, 1e+08 K, harmonic;"
+                                " there spf's compact / extended is 0.825 (paper 1.43)")
     assert experiment_claims([], "drag_fixed") == []
 
 
