@@ -144,23 +144,23 @@ def experiment_claims(rows, scene):
                       "presupposes a lag",
             measured=lead["reference"].split(" (criterion")[0],
             note="an experiment on the mechanism, not a verdict on the engine"))
-    readings = [r for name, r in tier.items() if name.startswith(set6_readings.PREFIX + " [")]
+    readings = [r for name, r in tier.items() if set6_readings.reading_of(name)]
     if readings:
         consistent = set6_readings.consistent_readings(
             {name: r["measured"] for name, r in tier.items()})
-        # set 6's own claim under the reading(s) the paper's numbers point to
-        paper_ratio = paper.SET6_DRAG_COMPACT.value / paper.SET6_DRAG_EXTENDED.value
-        ratios = [number(row["measured"], 3) for label in consistent
-                  for row in [tier.get(f"{set6_readings.PREFIX} [{label}]: "
-                                       "drag ratio compact / extended")] if row]
+        # set 6's own claim under the reading(s) the paper's numbers point to (the ratio row
+        # carries the paper's ratio as its expected value)
+        ratios = [tier[name] for name in (set6_readings.row_name(reading, set6_readings.RATIO)
+                                          for reading in consistent) if name in tier]
         out.append(from_rows(
             PAPER, "set 6 under each reading: which configuration gives the paper's 6.0e35?",
             [{**r, "kind": "info"} for r in readings], scene,
             reference="compact 6.0e35 dyne 'found earlier' (sec. 5.2.2)",
             measured="the paper's own numbers give it under "
                      + (", ".join(consistent) if consistent else "no reading tried")
-                     + (f"; there spf's compact / extended is {', '.join(ratios)} (paper "
-                        f"{number(paper_ratio, 3)})" if ratios else ""),
+                     + ("; there spf's compact / extended is "
+                        + ", ".join(number(r["measured"], 3) for r in ratios)
+                        + f" (paper {number(ratios[0]['expected'], 3)})" if ratios else ""),
             note="which reading the paper used is the question: info rows"))
     return out
 

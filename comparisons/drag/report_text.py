@@ -190,14 +190,12 @@ def fixed_discussion(summaries, rows):
 def _set6_readings(tier):
     """Set 6 under each reading: a table from the tier rows, and which reading the paper's
     own numbers support."""
-    prefix = set6_readings.PREFIX + " ["
-    labels = list(dict.fromkeys(name[len(prefix):name.index("]")] for name in tier
-                                if name.startswith(prefix)))
+    labels = list(dict.fromkeys(filter(None, map(set6_readings.reading_of, tier))))
     if not labels:
         return ""
 
     def value(label, what):
-        row = tier.get(f"{set6_readings.PREFIX} [{label}]: {what}")
+        row = tier.get(set6_readings.row_name(label, what))
         return _g(row.measured) if row is not None and np.isfinite(row.measured) else "-"
 
     lines = ["| reading | spf compact [dyne] | spf extended [dyne] | compact / extended "
@@ -205,11 +203,10 @@ def _set6_readings(tier):
     for label in labels:
         lines.append(f"| {label} | {value(label, 'drag, compact')} | "
                      f"{value(label, 'drag, extended')} | "
-                     f"{value(label, 'drag ratio compact / extended')} | "
+                     f"{value(label, set6_readings.RATIO)} | "
                      f"{value(label, set6_readings.OWN)} |")
     consistent = set6_readings.consistent_readings({n: r.measured for n, r in tier.items()})
-    ratios = [tier.get(f"{set6_readings.PREFIX} [{label}]: drag ratio compact / extended")
-              for label in labels]
+    ratios = [tier.get(set6_readings.row_name(label, set6_readings.RATIO)) for label in labels]
     above = [label for label, r in zip(labels, ratios) if r is not None and r.measured > 1.0]
     text = (f"Set 6 under each reading the paper allows (issue 24; info rows, "
             f"comparisons.drag.set6_readings). The paper's compact drag, 6.0e35 dyne 'found "

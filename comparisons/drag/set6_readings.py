@@ -27,6 +27,7 @@ from . import runs
 
 PREFIX = "set 6 reading"
 OWN = "the paper's own drag here / its set-6 compact 6.0e35"  # a reading's paper-number row
+RATIO = "drag ratio compact / extended"  # a reading's set-6 ratio row
 TOLERANCE = fixed_rows.SET5_DRAG_RELATIVE_TOLERANCE  # the paper's drags carry no error: 30 %,
 # the allowance every set-5/6 drag row uses
 TABLE1_MODELS = {("1/3", 1e8): 500.0, ("1", 1e7): 500.0}  # Table 1's x1 models: the Mach label
@@ -35,6 +36,16 @@ TABLE1_MODELS = {("1/3", 1e8): 500.0, ("1", 1e7): 500.0}  # Table 1's x1 models:
 
 def label(mach, temperature, symmetrisation):
     return f"Mach {'1/3' if mach < 0.5 else '1'}, {temperature:.0e} K, {symmetrisation}"
+
+
+def row_name(reading, what):
+    """The name of a reading's tier row (``reading`` a label(), ``what`` e.g. RATIO, OWN)."""
+    return f"{PREFIX} [{reading}]: {what}"
+
+
+def reading_of(name):
+    """The reading label of a tier row name, or None for another row."""
+    return name[len(PREFIX) + 2:name.index("]")] if name.startswith(PREFIX + " [") else None
 
 
 def paper_drag(mach, temperature, symmetrisation, params_class):
@@ -89,15 +100,16 @@ def rows(models, params_class):
         if key not in found:
             continue
         compact, extended = found[key]["compact"], found[key]["extended"]
-        name = f"{PREFIX} [{label(*key)}]"
+        reading = label(*key)
         where = f"{paper.SET6_DRAG_COMPACT.citation}; mean of {compact.n} and {extended.n}"
         for kind, model, value in (("compact", compact, compact_paper),
                                    ("extended", extended, paper.SET6_DRAG_EXTENDED.value)):
             drags = model.values("drag")
-            out.append(checks.info(f"{name}: drag, {kind}", float(drags.mean()), "dyne", where,
+            out.append(checks.info(row_name(reading, f"drag, {kind}"), float(drags.mean()),
+                                   "dyne", where,
                                    float(drags.std(ddof=1) / np.sqrt(len(drags)))
                                    if len(drags) > 1 else None, expected=value))
-        out.append(checks.info(f"{name}: drag ratio compact / extended",
+        out.append(checks.info(row_name(reading, RATIO),
                                compact.mean("drag") / extended.mean("drag"), "", where,
                                expected=compact_paper / paper.SET6_DRAG_EXTENDED.value))
         own = paper_drag(*key, params_class)
@@ -105,7 +117,7 @@ def rows(models, params_class):
             value, source = own
             within = abs(value / compact_paper - 1.0) <= TOLERANCE  # as consistent_readings
             out.append(checks.info(
-                f"{name}: {OWN}", value
+                row_name(reading, OWN), value
                 / compact_paper, "", f"{source}: {value:.3g} dyne; "
                 + ("consistent" if within else "not consistent")
                 + f" with 'found earlier' (within {TOLERANCE:.0%})", expected=1.0))
@@ -115,6 +127,6 @@ def rows(models, params_class):
 def consistent_readings(measured):
     """The reading labels whose paper-number row is within TOLERANCE of 1 (the test the row's
     reference states), from {row name: its measured value} of the tier rows."""
-    return [name[len(PREFIX) + 2:name.index("]")] for name, value in measured.items()
-            if name.startswith(PREFIX + " [") and name.endswith(OWN)
+    return [reading_of(name) for name, value in measured.items()
+            if reading_of(name) is not None and name.endswith(OWN)
             and abs(value - 1.0) <= TOLERANCE]
