@@ -56,6 +56,7 @@ def run_data(result, p):
     shifted.position -= centre
     axis, density = gas_density_map(shifted, p.n_sph)
     return {"species": p.species, "n_halo": p.n_halo, "n_clump": p.n_clump,
+            "duration_gyr": p.duration_gyr,
             "clump_dark_mass_msun": p.clump_dark_mass_msun,
             "time_gyr": (time[keep] / model.GYR).tolist(), "x": position[keep, 0].tolist(),
             "y": position[keep, 1].tolist(), "map_axis_mpc": axis.tolist(),
@@ -82,7 +83,8 @@ def _panel(ax, runs, title):
         ax.plot(data["x"], data["y"], color=color, ls=style, label=label)
         ax.plot(data["x"][-1], data["y"][-1], "o", color=color, ms=4)
     ax.plot(0, 0, "k+", ms=8)
-    half = MAP_HALF_WIDTH_MPC
+    reach = max(max(np.abs(d["x"]).max(), np.abs(d["y"]).max()) for d in runs)
+    half = max(MAP_HALF_WIDTH_MPC, 1.05 * reach)  # a long run's apocentre may lie outside
     ax.set(xlim=(-half, half), ylim=(-half, half), aspect="equal", xlabel="x [Mpc]",
            ylabel="y [Mpc]", title=title)
     ax.legend(fontsize=7, loc="lower left")
@@ -106,21 +108,22 @@ def run_figure(result, p, specs, out_dir):
 
 
 def figure1(summaries, out_dir):
-    """Tittley et al. 2001 Fig. 1 from the runs' DATA_FILEs: one panel per resolution."""
+    """Tittley et al. 2001 Fig. 1 from the runs' DATA_FILEs: one panel per resolution and run
+    length (the paper's 1 Gyr, then the longer runs)."""
     import matplotlib.pyplot as plt
 
-    by_resolution = {}
+    panels = {}
     for s in summaries:
         path = Path(out_dir) / s["out_dir"] / DATA_FILE
         if path.exists():
             data = json.loads(path.read_text())
-            by_resolution.setdefault(data["n_halo"], []).append(data)
-    if not by_resolution:
+            key = (data.get("duration_gyr", 1.0), data["n_halo"])
+            panels.setdefault(key, []).append(data)
+    if not panels:
         return None
-    fig, axes = plt.subplots(1, len(by_resolution), figsize=(5.6 * len(by_resolution), 6.0),
-                             squeeze=False)
-    for ax, n in zip(axes[0], sorted(by_resolution)):
-        runs = by_resolution[n]
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.6 * len(panels), 6.0), squeeze=False)
+    for ax, key in zip(axes[0], sorted(panels)):
+        runs, n = panels[key], key[1]
         gas_mass = model.PAPER_HALO_MASS_MSUN / (n * (1.0 + model.PAPER_DARK_TO_GAS_MASS))
         ends = max(d["time_gyr"][-1] for d in runs)
         _panel(ax, runs, f"{n} per species, m_g = {gas_mass:.2g} Msun, {ends:.2g} Gyr")

@@ -71,6 +71,28 @@ def path_rows(records, clump_mass, velocity_kms):
     return rows
 
 
+def energy_row_name(t_gyr):
+    return f"orbital energy change / (V0^2/2) at t = {t_gyr:.1f} Gyr"
+
+
+def spin_row_name(t_gyr):
+    return f"angular momentum change / L0 at t = {t_gyr:.1f} Gyr"
+
+
+def orbit_rows(time, energy_change, spin_change):
+    """The orbit's specific energy and angular-momentum changes (already scaled by V0^2/2 and
+    L0) sampled every PATH_SAMPLE_GYR, for the comparisons across runs."""
+    samples = sample_times(time[-1])
+    energy, spin = at(samples, time, energy_change), at(samples, time, spin_change)
+    rows = []
+    for k, t in enumerate(samples / model.GYR):
+        rows.append(checks.info(energy_row_name(t), energy[k], "",
+                                "model potential; halo frame"))
+        rows.append(checks.info(spin_row_name(t), spin[k], "",
+                                "|r x v| about the halo's centre; L0 = b V0"))
+    return rows
+
+
 def sampled_path(rows, case=None):
     """{t_gyr: (x, y, z)} from a run's rows (as dicts)."""
     out = {}
@@ -83,10 +105,16 @@ def sampled_path(rows, case=None):
     return {t: np.array(v) for t, v in sorted(out.items())}
 
 
-def sampled_work(rows):
-    """{t_gyr: W / (V0^2/2)} from a run's rows."""
+def sampled(rows, name_at):
+    """{t_gyr: value} of the rows named name_at(t) (work_row_name, energy_row_name, ...)."""
+    prefix = name_at(0.0).split("t = ")[0] + "t = "
     out = {}
     for row in rows:
-        if row["check"].startswith("hydro work / (V0^2/2) at t = "):
-            out[float(row["check"].split("t = ")[1].split(" ")[0])] = row["measured"]
+        if row["check"].startswith(prefix):
+            out[float(row["check"][len(prefix):].split(" ")[0])] = row["measured"]
     return dict(sorted(out.items()))
+
+
+def sampled_work(rows):
+    """{t_gyr: W / (V0^2/2)} from a run's rows."""
+    return sampled(rows, work_row_name)

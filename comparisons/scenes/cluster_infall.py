@@ -148,6 +148,22 @@ def orbital_energy(p, position, velocity):
             + hernquist.potential(r, mass, a, UNITS.gravitational_constant))
 
 
+def angular_momentum(position, velocity):
+    """Specific orbital angular momentum |r x v| [Mpc km/s] about the halo's centre."""
+    return np.linalg.norm(np.cross(position, velocity), axis=1)
+
+
+def first_time_within(time, r, radius):
+    """The first time [code units] r(t) <= radius (linear between steps), or NaN if never."""
+    inside = np.flatnonzero(r <= radius)
+    if inside.size == 0:
+        return float("nan")
+    k = int(inside[0])
+    if k == 0:
+        return float(time[0])
+    return float(np.interp(radius, [r[k], r[k - 1]], [time[k], time[k - 1]]))
+
+
 def bound_fraction(particles, centre, radius):
     """Fraction of the clump's mass within ``radius`` of its core's centre."""
     members = particles.group == model.CLUMP
@@ -161,6 +177,10 @@ def metrics(result, p):
     time, position, velocity = paths.relative_path(records)
     r = np.linalg.norm(position, axis=1)
     energy = orbital_energy(p, position, velocity)
+    spin = angular_momentum(position, velocity)
+    x0, v0 = start(p)
+    spin0 = float(np.linalg.norm(np.cross(x0, v0)))  # b V0, the start's
+    inner = model.contour_radius(p, max(model.PAPER_CONTOURS_GCC))
     mass = clump_mass(result.particles)
     work = paths.hydro_work(records, mass)
     core = 2.0 * p.softening_kpc * KPC
@@ -174,6 +194,12 @@ def metrics(result, p):
         checks.info("orbital energy change / (V0^2/2)", (energy[-1] - energy[0])
                     / (0.5 * p.velocity_kms ** 2), "", "model potential; drag, dynamical "
                     "friction and the halo's departure from the model"),
+        checks.info("angular momentum change / L0", (spin[-1] - spin[0]) / spin0, "",
+                    "|r x v| about the halo's centre; L0 = b V0 at the start"),
+        checks.info("time of first reaching the inner contour of Fig. 1",
+                    first_time_within(time, r, inner) / GYR, "Gyr",
+                    f"the model gas's {max(model.PAPER_CONTOURS_GCC):g} g/cm^3 contour, r = "
+                    f"{inner:.3g} Mpc; NaN: not reached"),
         checks.info("hydro work / (V0^2/2) at end", work[-1] / (0.5 * p.velocity_kms ** 2), "",
                     "int F_hydro . v dt / M in the halo's frame; zero without clump gas"),
         checks.info("clump mass within 2 softening lengths of its core at end",
@@ -184,6 +210,8 @@ def metrics(result, p):
                     "this run, as measured (machine load not controlled)"),
         checks.info("steps per Gyr", result.steps / (result.time / GYR), "", "this run"),
         *paths.path_rows(records, mass, p.velocity_kms),
+        *paths.orbit_rows(time, (energy - energy[0]) / (0.5 * p.velocity_kms ** 2),
+                          (spin - spin[0]) / spin0),
     ]
     return rows
 
@@ -208,13 +236,21 @@ PAPER_CASES = {
     "high gas": {**HIGH, "species": "gas"},
     "high mixed": {**HIGH, "species": "mixed"},
 }
+# Beyond the paper's 1 Gyr: in the model potential a collisionless clump on this orbit first
+# reaches Fig. 1's inner contour (1e-28 g/cm^3, r = 1.25 Mpc) after 1.4 Gyr, and a clump
+# stopped dead at 2.5 Mpc (spf's low-resolution gas clump) falls to it in 2.2 Gyr more (test
+# particle orbits, computed at this revision); 3 Gyr covers both, at low resolution only (a
+# 1 Gyr low-resolution run costs ~2 min, a high-resolution one 30-60 min)
+LONG_GYR = 3.0
+LONG_CASES = {f"{name}, {LONG_GYR:g} Gyr": {**PAPER_CASES[name], "duration_gyr": LONG_GYR}
+              for name in ("low dark", "low gas", "low mixed")}
 # The full tier runs the paper's seven to 1 Gyr (about 20 min per high-resolution run on one
 # core after a 16 min relaxation of the 200,000-particle halo that the three share: measured at
-# edefe59 by the 0.2 Gyr run this tier used to make instead)
+# edefe59 by the 0.2 Gyr run this tier used to make instead), and LONG_CASES
 TIERS = {
     "quick": {"smoke": {"n_halo": 1000, "n_clump": 10, "species": "mixed",
                         "duration_gyr": 0.02, "relax_time_gyr": 0.02, "clump_relax_gyr": 1.0}},
-    "full": dict(PAPER_CASES),
+    "full": {**PAPER_CASES, **LONG_CASES},
 }
 
 
