@@ -535,6 +535,24 @@ def control_claims(scene, summaries, rows):
     return out
 
 
+def tier_control_claims(scene, rows):
+    """One CONTROL claim per negative-control row of the checks across runs (a tier row built
+    from a known-bad input, e.g. the wrong run in a comparison's place), which must FAIL."""
+    from .claims import CONTROL, from_rows
+
+    return [from_rows(CONTROL, f"{scene.NAME}: {r['check']}", [r], scene.NAME,
+                      measured=f"{r['measured']:.3g}")
+            for r in rows if r["case"] == "tier" and r.get("role") == "control"
+            and r["kind"] != "info"]
+
+
+def control_key(row):
+    """What one negative control is: a control case, or one control row of the tier checks."""
+    if row["case"] == "tier":
+        return (row["scene"], f"tier: {row['check']}")
+    return (row["scene"], row["case"])
+
+
 def counts(rows):
     """{role: {"checks": judged rows, "passed": ...}} and the negative controls: {"cases":
     control cases, "failed": those with a FAILing judged row (as they must)}."""
@@ -546,7 +564,7 @@ def counts(rows):
     controls = {}
     for r in judged:
         if r.get("role") == "control":
-            key = (r["scene"], r["case"])
+            key = control_key(r)
             controls[key] = controls.get(key, False) or r["passed"] is not True
     out["controls"] = {"cases": len(controls), "failed": sum(controls.values()),
                        "passed_wrongly": sorted(f"{scene} / {case}" for (scene, case), failed
@@ -636,6 +654,7 @@ def judge(tier, planned, scenes, out, wall):
                     else default_claims(scene, engine_rows))
             made += control_claims(scene, [s for s in summaries if s.get("control")],
                                    scene_rows)
+            made += tier_control_claims(scene, scene_rows)
             for claim in made:  # a figure the tier did not draw is not shown
                 if claim.figure and not (out / claim.figure).exists():
                     claim.figure, claim.caption = None, ""
