@@ -30,11 +30,14 @@ SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spl
 # their defaults is not one of the paper's models for drag_decelerating's per-run Table info
 # rows, and the tier rows judge it): Monaghan's viscosity halved one parameter at a
 # time (hydra's form at v4.0 is uncertain), and the paper's 72 kpc read as the spline's extent
-# (Plummer-equivalent 72 / 2.8 kpc) rather than as the Plummer-equivalent length. Held back
-# from the tier until a rebuild has the CPU for their 54 runs (docs/design.md, "ablation").
+# (Plummer-equivalent 72 / 2.8 kpc) rather than as the Plummer-equivalent length; and the
+# time step doubled (courant x2: set 5's h-response experiment ran it on set 5 alone; halving it
+# would cost twice the runs' time, doubling it half). The viscosity's eta^2, c_bar and
+# per-particle form and the energy equation are not run-code parameters of the drag scenes yet
+# (adding one changes the code hash of every stored drag run).
 FURTHER_AXES = {"alpha": (1.0, 0.5), "beta": (2.0, 1.0),
-                "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC)}
-OTHER_AXES = {}  # FURTHER_AXES once they run
+                "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC),
+                "courant": (Hydro.courant, 2.0 * Hydro.courant)}
 
 # The options the ablation varies, each with its values, the default first (issue 12 item 3:
 # the engine's unstated choices, and the clump's preparation).
@@ -46,6 +49,7 @@ ABLATION_AXES = {
     "density_estimate": ("symmetrised", "gather"),
     "viscosity_density": ("arithmetic", "geometric", "harmonic"),
     "tc92_pairs": setup.TC92_PAIRS,
+    **FURTHER_AXES,
 }
 # The tier's axes the run code names (setup.ABLATION_OPTIONS: a run off their defaults is still
 # one of the paper's models for its own Table rows); the rest are tier definitions only.

@@ -42,9 +42,11 @@ PREFIX = "h-response"
 
 def _setting_models(models, params_class, overrides):
     """(the models at the ablation's default setting with ``overrides``, set 5 among them)."""
+    # the other axes at their defaults (a setting's key may itself be an ablation axis)
     axes = tuple(cases.ABLATION_AXES)
-    group = [m for m in models if runs.setting(m.params, axes)
-             == runs.default_setting(params_class, axes)
+    others = tuple(key for key in axes if key not in overrides)
+    group = [m for m in models if runs.setting(m.params, others)
+             == runs.default_setting(params_class, others)
              and all(m[key] == value for key, value in overrides.items())]
     free = axes + tuple(overrides)  # the setting's keys may differ from the defaults
     return group, fixed_rows.set5_models(group, params_class, free).get(cases.PRIMARY_T, {})
