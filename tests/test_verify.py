@@ -282,6 +282,23 @@ def test_the_end_of_verify_compares_its_verdicts_with_the_committed_report(small
     assert code in (0, 1) and str(tmp_path / "cli" / "report.html") in printed
 
 
+def test_verify_compares_with_the_committed_report_that_holds_its_scenes(small_report,
+                                                                        tmp_path):
+    """Of reports/quick (rows only, none of these scenes' runs) and another report of the same
+    tier that holds their run folders (as reports/set4 beside reports/full), the second."""
+    import shutil
+
+    _, out = small_report
+    reports = tmp_path / "reports"
+    (reports / "quick").mkdir(parents=True)
+    shutil.copy(out / "results.csv", reports / "quick" / "results.csv")
+    holder = reports / "other"
+    shutil.copytree(out, holder)
+    outcome = verify("quick", SMALL, tmp_path / "mine", stored_only=True, source=out,
+                     compare_with=reports, **QUIET)
+    assert outcome.committed == holder
+
+
 def test_a_bench_of_another_revision_is_left_out_of_the_report(tmp_path):
     (tmp_path / "bench").mkdir()
     (tmp_path / "bench" / "bench.csv").write_text("scene\n")

@@ -384,14 +384,13 @@ def verify(tier="quick", only=None, out_dir=None, progress=None, log=print, resu
                   if tally["controls"]["passed_wrongly"] else "")
                + (f"; {len(missing)} cases not run" if missing else ""))
     committed = None
-    if compare_with is not None:  # reports/TIER, else the committed report of these tiers
-        committed = Path(compare_with) / tier  # as --stored-only finds it (reports/full)
-        if not (committed / "results.csv").exists():
-            try:
-                committed = committed_source(tier, sorted({c.scene.NAME for c in planned}),
-                                             compare_with)
-            except StoredRunError:
-                committed = None
+    if compare_with is not None:  # the committed report of these tiers and scenes, as
+        # --stored-only finds it (reports/full; reports/set4 for the cluster scenes)
+        try:
+            committed = committed_source(tier, sorted({c.scene.NAME for c in planned}),
+                                         compare_with)
+        except StoredRunError:  # no committed run folders: reports/TIER's rows alone
+            committed = Path(compare_with) / tier
     if committed is not None and (not (committed / "results.csv").exists()
                                   or committed.resolve() == out.resolve()):
         committed = None
