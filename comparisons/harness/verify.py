@@ -769,7 +769,8 @@ def write(model, out):
          "claims": [{"section": c.section, "scene": c.scene, "title": c.title,
                      "reference": c.reference, "measured": c.measured, "verdict": c.verdict}
                     for c in model["claims"]],
-         "runs": model["figures"]}))
+         # each run's rows are in results.csv and its own metrics.json: not a third time here
+         "runs": [{k: v for k, v in s.items() if k != "checks"} for s in model["figures"]]}))
     text = report.markdown(model)
     write_atomic(out / "report.md", text)
     link_only = {f"{s['out_dir']}/{s['figure']}" for s in model["runs"]
