@@ -16,6 +16,8 @@ every run records its parameters. So adding a case, a value of an axis or a comb
 re-runs nothing that is stored; the run code must never import this module (a test says so).
 """
 
+import numpy as np
+
 from spf.gravity.softening import SPLINE_CONVENTIONS
 from spf.physics import Hydro
 from spf.symmetrisation import SYMMETRISATIONS
@@ -60,6 +62,13 @@ ABLATION_COMBINATIONS = ()
 
 PRIMARY_T, ALTERNATIVE_T = setup.PRIMARY_T, setup.ALTERNATIVE_T
 SET2_MODELS = (("1/3", 1e8, 500.0), ("1", 1e7, 500.0), ("2", 1e7, 1000.0))  # sec. 4, set 2
+# The set-2 x1 models again in the other medium at the same Mach (issue 25: SWIFT and spf in both
+# media): the velocity scaled by the sound-speed ratio, so the Mach number is the paper's model's
+# exactly and only the medium differs (eq. 4 says R_eff/h_ij depends on Mach alone). Mach 2 in
+# 1e8 K (3162 km/s) lies above set 1's 1e8 K range (Mach 1.5): kept for the exact counterpart.
+OTHER_MEDIUM_MODELS = tuple(
+    (label, other, round(float(v * setup.sound_speed_kms(other) / setup.sound_speed_kms(t)), 1))
+    for label, t, v in SET2_MODELS for other in (1e7, 1e8) if other != t)
 SET1_MACHS = {1e7: (2.0, 1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1),
               1e8: (1.5, 1.0, 0.5, 1 / 3, 0.2, 0.15, 0.1)}
 # Set 1 spans 100-1000 km/s (Mach 0.2-2) in 1e7 K gas and 150-2250 km/s (Mach 0.1-1.5) in 1e8 K
@@ -160,6 +169,9 @@ def decelerating_full_cases(params_class):
             base = {"temperature_k": temperature, "velocity_kms": v}
             cases[f"set2 M={label} n x{factor}"] = {**base, "number_density_factor": factor}
             cases[f"set3 M={label} rho x{factor}"] = {**base, "mass_density_factor": factor}
+    for label, temperature, v in OTHER_MEDIUM_MODELS:
+        cases.update(realised(f"M={label} x1 T={temperature:.0e}",
+                              {"temperature_k": temperature, "velocity_kms": v}))
     # The open question whether the remoras follow the density estimate (gather vs symmetrised)
     # (issue 12 item 6): the x1 Mach 1/3 model again with the gather density, three realisations
     label, temperature, v = SET2_MODELS[0]
@@ -183,6 +195,16 @@ FIXED_CLAIM_MODELS = {
     "set6 extended": {"temperature_k": PRIMARY_T, "velocity_kms": velocity(1 / 3, PRIMARY_T),
                       "clump_repulsion_kpc": SET6_REPULSION_KPC},
 }
+
+
+def in_paper_medium(params):
+    """False for a decelerating x1-family model at a paper Mach number in the medium the paper
+    did not use for it (OTHER_MEDIUM_MODELS): the cross-code section's, not Tables 1-2's."""
+    label = runs.mach_label(params)
+    return label is None or any(label == m and np.isclose(params["temperature_k"], t)
+                                for m, t, _ in SET2_MODELS)
+
+
 DECELERATING_CLAIM_MODELS = {"M=1/3 x1": {"temperature_k": 1e8, "velocity_kms": 500.0}}
 
 
