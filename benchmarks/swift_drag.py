@@ -2,7 +2,8 @@
 
     python benchmarks/swift_drag.py --swift-minimal /work/swift-build/minimal/swift \
         --swift-sphenix /work/swift-build/sphenix/swift --out /work/swiftdrag-runs \
-        --cases "M=1/3 x1" "M=1 x1" "M=2 x1" --threads 1 --nice 10
+        --cases "M=1/3 x1" "M=1 x1" "M=2 x1" "M=1/3 x1 T=1e+07" "M=1 x1 T=1e+08" \
+        "M=2 x1 T=1e+08" --threads 1 --nice 10
 
 A developer's tool, not part of CI (CI does not build SWIFT). For each case of
 comparisons.drag.cases.decelerating_full_cases it writes spf's initial file exactly as ``spf run

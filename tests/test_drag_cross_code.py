@@ -36,12 +36,13 @@ def test_the_sentence_counts_what_swift_reproduces_and_misses():
             "SWIFT SPHENIX": _column(good, eq4=(5.0, 0.1))}
     text = cross_code.sentences(cols)
     assert text.startswith("SWIFT (SWIFT minimal and SWIFT SPHENIX) reproduces 1 of the "
-                           f"paper's {len(names) + 1} claims judged here")
+                           f"paper's {len(names) + 2} claims judged here")  # + eq. 4, media
     assert "misses 1 in every scheme" in text
     lines = {line.split(":")[0]: line for line in text.splitlines() if line.startswith("- ")}
     assert "spf-specific" in lines["- Table 1, Mach 1/3"]
     assert "missed by every scheme on the same side" in lines["- Table 1, Mach 1"]
     assert "scheme-dependent" in lines["- eq. 4"]  # minimal fits a = 2.4, SPHENIX does not
+    assert "not decidable" in lines["- eq. 4's premise"]  # no code ran the other medium
 
 
 def test_the_stored_swift_runs_rejudge_through_spf_s_scorer():
@@ -56,7 +57,7 @@ def test_the_stored_swift_runs_rejudge_through_spf_s_scorer():
             assert np.isfinite(rows["R_eff"]["measured"]) and rows["R_eff"]["measured"] > 0
             assert rows["remoras: sample interval / t_end"]["measured"] == pytest.approx(0.01)
     text = cross_code.markdown([], drag_decelerating.Params)
-    assert "| Mach | paper R_eff/h_ij | spf arithmetic | SWIFT minimal | SWIFT SPHENIX |" in text
+    assert "| model | paper R_eff/h_ij | spf arithmetic | SWIFT minimal | SWIFT SPHENIX |" in text
 
 
 def test_spf_s_own_snapshots_give_spf_s_in_run_remoras_and_shell():
@@ -84,3 +85,53 @@ def test_the_figure_footer_names_few_revisions_and_counts_many():
     assert cross_code._revisions(set()) == "?"
     assert cross_code._revisions({"b", "a"}) == "a, b"
     assert cross_code._revisions({"a", "b", "c"}).startswith("3 revisions")
+
+
+def _point(ratio, error=0.1):
+    return {"ratio": ratio, "error": error}
+
+
+def test_the_media_test_passes_one_mach_in_both_media_and_fails_a_mach_dependence():
+    """Known good: the same R_eff/h_ij in both media agrees; known bad: the other medium 1.5x
+    higher (a deliberately wrong medium dependence) differs; the control (Mach 1/3 against Mach
+    1 where eq. 4 predicts sqrt(3)) must differ, and a flat Mach dependence breaks it."""
+    paper, other = cross_code.PAPER_MEDIUM, cross_code.OTHER_MEDIUM
+    good = {("1/3", paper["1/3"]): _point(4.0), ("1/3", other["1/3"]): _point(4.1),
+            ("1", paper["1"]): _point(4.0 / 3 ** 0.5), ("1", other["1"]): _point(2.25)}
+    found, control = cross_code.media(good)
+    assert set(found) == {"1/3", "1"} and all(agreed for _, _, agreed in found.values())
+    assert found["1/3"][1] == pytest.approx(0.1 / np.hypot(0.1, 0.1))
+    assert control[2] is False and control[0] == pytest.approx(3 ** -0.5)
+    assert cross_code.media_verdict({"media": found}) is True
+
+    bad = {**good, ("1/3", other["1/3"]): _point(6.0)}
+    assert cross_code.media(bad)[0]["1/3"][2] is False
+    assert cross_code.media_verdict({"media": cross_code.media(bad)[0]}) is False
+
+    flat = {**good, ("1", paper["1"]): _point(4.0)}
+    assert cross_code.media(flat)[1][2] is True  # the control is broken
+    assert "cannot tell a Mach dependence" in cross_code.control_sentence(
+        {"a code": {"control": cross_code.media(flat)[1]}})
+    assert cross_code.media_verdict({"media": {}}) is None
+
+
+def test_the_other_medium_feeds_the_cross_code_section_not_table_1():
+    """A Mach-1/3 x1 run in 1e7 K gas (the other medium) is left out of the tier's Table rows
+    (ablation.claiming) and kept in the cross-code column under its own medium."""
+    from comparisons.drag import ablation, cases, runs
+
+    params = drag_decelerating.Params
+    for label, temperature, velocity in cases.SET2_MODELS:
+        assert cases.in_paper_medium({"velocity_kms": velocity, "temperature_k": temperature,
+                                      "mu": params().mu, "gamma": params().gamma})
+    for label, temperature, velocity in cases.OTHER_MEDIUM_MODELS:
+        p = {"velocity_kms": velocity, "temperature_k": temperature, "mu": params().mu,
+             "gamma": params().gamma}
+        assert runs.mach_label(p) == label and not cases.in_paper_medium(p)
+    fake = [runs.Run(case="c", params={**runs.resolved_parameters({"overrides": o}, params),
+                             "compare_with_paper": True}, rows={})
+            for o in ({"temperature_k": 1e8, "velocity_kms": 500.0},
+                      {"temperature_k": 1e7, "velocity_kms": 158.1})]
+    kept = ablation.claiming(fake, params)
+    assert [r.params["temperature_k"] for r in kept] == [1e8]
+    assert len(ablation.claiming(fake)) == 2  # the fixed scene's runs are not filtered

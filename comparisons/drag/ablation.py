@@ -131,10 +131,20 @@ DECELERATING_CLAIMS = (
 EXPERIMENTS = {FIXED_CLAIMS: (h_response.rows, set6_readings.rows), DECELERATING_CLAIMS: ()}
 
 
-def claiming(all_runs):
-    """The runs that claim paper measurements (a smoke run with compare_with_paper off feeds
-    no comparison across cases)."""
-    return [run for run in all_runs if run.params.get("compare_with_paper", True)]
+def claiming(all_runs, params_class=None):
+    """The runs that claim paper measurements: a smoke run with compare_with_paper off feeds
+    no comparison across cases, and a decelerating model at a paper Mach number in the other
+    medium (cases.OTHER_MEDIUM_MODELS, the cross-code section's) feeds no Table row."""
+    from ..scenes import drag_decelerating
+
+    other_medium_possible = params_class is drag_decelerating.Params
+    return [run for run in all_runs if run.params.get("compare_with_paper", True)
+            and not (other_medium_possible and not cases.in_paper_medium(run.params))]
+
+
+def claiming_models(summaries, params_class):
+    """The models of the stored runs that claim paper measurements (``claiming``)."""
+    return runs.models_of(claiming(runs.runs_from(summaries, params_class), params_class))
 
 
 def _holds(verdict):
@@ -176,7 +186,7 @@ def tier_rows(summaries, params_class, paper_rows, claims):
     """The paper rows at the default setting, and for every other setting the claims' rows,
     named ablation_name(setting, check)."""
     axes = tuple(cases.ABLATION_AXES)
-    models = runs.models_of(claiming(runs.runs_from(summaries, params_class)))
+    models = claiming_models(summaries, params_class)
     by_setting, default = _by_setting(models, params_class, axes)
     rows = paper_rows(by_setting.get(default, []), params_class, axes)
     wanted = {claim.check for claim in claims}
@@ -200,7 +210,7 @@ class Cell:
 def matrix(summaries, params_class, paper_rows, claims, scatter_of):
     """[Cell] for every claim x setting present in the runs."""
     axes = tuple(cases.ABLATION_AXES)
-    models = runs.models_of(claiming(runs.runs_from(summaries, params_class)))
+    models = claiming_models(summaries, params_class)
     by_setting, default = _by_setting(models, params_class, axes)
     order = sorted(by_setting, key=lambda s: (s != default, s))
     cells = []

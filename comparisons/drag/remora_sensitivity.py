@@ -139,7 +139,8 @@ def sweep(path):
 
 
 def sweeps(folder=PEER_FOLDER):
-    """{code label: [sweep of each stored run of MODEL, seeds in order]} (read once)."""
+    """{code label: [sweep of each stored run of MODEL, seeds in order]} (read once; not the
+    same Mach in the other medium, M=1_3_x1_T=1e+07*)."""
     return _sweeps(str(folder))
 
 
@@ -147,7 +148,8 @@ def sweeps(folder=PEER_FOLDER):
 def _sweeps(folder):
     out = {}
     for label, scheme in RUNS.items():
-        files = sorted((Path(folder) / scheme).glob(f"{MODEL}*.hdf5"))
+        files = sorted(path for path in (Path(folder) / scheme).glob(f"{MODEL}*.hdf5")
+                       if path.stem == MODEL or path.stem.startswith(f"{MODEL}_seed="))
         if files:
             out[label] = [sweep(path) for path in files]
     return out

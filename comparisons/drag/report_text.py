@@ -223,7 +223,7 @@ def _h_response(summaries):
     from ..scenes import drag_fixed
 
     params_class = drag_fixed.Params
-    models = runs.models_of(ablation.claiming(runs.runs_from(summaries, params_class)))
+    models = ablation.claiming_models(summaries, params_class)
     found = h_response.measure(models, params_class)
     outcome = h_response.verdict(found)
     if outcome is None:
@@ -292,7 +292,7 @@ def decelerating_discussion(summaries, rows):
                            for r in exponents)
         parts.append(f"Set 3's exponent of drag against rho_hot (F ~ rho^n through eq. 1). "
                      f"{listed}.")
-    models = runs.models_of(runs.runs_from(summaries, _params_class(summaries)))
+    models = ablation.claiming_models(summaries, _params_class(summaries))
     third = [m for m in models if ablation._x1_third(m)
              and runs.setting(m.params, tuple(cases.ABLATION_AXES))
              == runs.default_setting(_params_class(summaries), tuple(cases.ABLATION_AXES))
@@ -362,7 +362,7 @@ def tables_side_by_side(summaries, params_class):
     axes = tuple(cases.ABLATION_AXES)
     default = runs.default_setting(params_class, axes)
     models = [m for m in decelerating_rows.paper_models(
-        runs.models_of(runs.runs_from(summaries, params_class)), params_class, axes)
+        ablation.claiming_models(summaries, params_class), params_class, axes)
         if runs.setting(m.params, axes) == default]
     if not models:
         return ""
