@@ -181,7 +181,17 @@ def run_swift(binary, folder, threads, nice):
 SCHEME_LABELS = {"minimal": "SWIFT minimal", "sphenix": "SWIFT SPHENIX"}
 
 
-def reduce_run(folder, case, scheme, destination):
+def stated_revision(code, revision):
+    """The code record with ``revision`` where the binary recorded none (SWIFT built outside a
+    git checkout writes "unknown"), saying where it came from."""
+    if not revision or code.get("revision") not in (None, "", "unknown"):
+        return code
+    return {**code, "revision": revision,
+            "revision_source": "--swift-revision: git describe of the source tree the binary "
+                               "was built from (the binary recorded none)"}
+
+
+def reduce_run(folder, case, scheme, destination, swift_revision=None):
     """Score the run's series (spf's initial file first: its GroupIDs name the clump) and store
     the reduced series, SWIFT's used parameters and the run's cost beside it."""
     from comparisons.harness.score_drag import score_drag_series
@@ -200,7 +210,8 @@ def reduce_run(folder, case, scheme, destination):
                   "swift_parameters": f"{stem}.used_parameters.yml",
                   "cost": {k: float(v) for k, v in cost.items()},
                   "made_by": "benchmarks/swift_drag.py"}
-    write_reduced(destination / f"{stem}.hdf5", measured, p, summary["code"], provenance)
+    write_reduced(destination / f"{stem}.hdf5", measured, p,
+                  stated_revision(summary["code"], swift_revision), provenance)
     (destination / f"{stem}.used_parameters.yml").write_text(
         (folder / "used_parameters.yml").read_text())
     return rows
@@ -257,6 +268,9 @@ def main(argv=None):
     parser.add_argument("--reduce-spf", type=Path, nargs=2, metavar=("RUN", "DIR"),
                         help="store spf's own run RUN (with snapshots at the neighbourhood "
                              "times) reduced in DIR, with its in-run rows, then stop")
+    parser.add_argument("--swift-revision", metavar="REV",
+                        help="with --reduce: the SWIFT revision to record where the binary "
+                             "recorded none (git -C SWIFT_SOURCE describe --tags)")
     parser.add_argument("--reduce", type=Path, metavar="DIR",
                         help="score each finished run and store its reduced series in "
                              "DIR/SCHEME/ (reference/peers/drag)")
@@ -286,7 +300,8 @@ def main(argv=None):
             folder = args.out / scheme / folder_name(case)
             if args.reduce is not None:
                 rows = {r.check: r for r in reduce_run(folder, case, scheme,
-                                                       args.reduce / scheme)}
+                                                       args.reduce / scheme,
+                                                       args.swift_revision)}
                 print(f"{scheme} {case}: R_eff/h_ij {rows['R_eff / h_ij vs Table 1'].measured:.3g}"
                       if "R_eff / h_ij vs Table 1" in rows else f"{scheme} {case}: reduced")
                 continue

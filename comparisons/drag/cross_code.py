@@ -374,7 +374,7 @@ def _revisions(revisions, shown=2):
         return "?"
     if len(revisions) <= shown:
         return ", ".join(sorted(revisions))
-    return f"{len(revisions)} revisions (the report's table of runs)"
+    return f"{len(revisions)} revisions (the runs table)"
 
 
 def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
@@ -402,7 +402,8 @@ def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
             pts = [p for (mach, t), p in col["points"].items() if np.isfinite(p["ratio"])
                    and (t != PAPER_MEDIUM[mach]) == other]
             if pts:
-                ax.errorbar([p["mach"] * shift for p in pts], [p["ratio"] for p in pts],
+                step = shift * (1.012 if other else 1.0)  # beside its own medium's point
+                ax.errorbar([p["mach"] * step for p in pts], [p["ratio"] for p in pts],
                             [p["error"] for p in pts], fmt=markers.get(label, "x"),
                             color=f"C{k}", fillstyle=fill,
                             label=label + (", other medium" if other else ""))
