@@ -270,7 +270,8 @@ def main(argv=None):
                              "times) reduced in DIR, with its in-run rows, then stop")
     parser.add_argument("--swift-revision", metavar="REV",
                         help="with --reduce: the SWIFT revision to record where the binary "
-                             "recorded none (git -C SWIFT_SOURCE describe --tags)")
+                             "recorded none (git -C SWIFT_SOURCE describe --tags --abbrev=8, "
+                             "SWIFT's own form)")
     parser.add_argument("--reduce", type=Path, metavar="DIR",
                         help="score each finished run and store its reduced series in "
                              "DIR/SCHEME/ (reference/peers/drag)")

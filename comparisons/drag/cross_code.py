@@ -418,9 +418,9 @@ def figure(summaries, params_class, out_dir, folder=PEER_FOLDER):
     swift = {s["code"].get("revision", "") for group in peers.values() for s in group}
     mine = {s.get("git_revision") or s.get("revision", "") for s in summaries} - {"", None}
     fig.text(0.01, 0.005, f"SWIFT 2026.04 ({', '.join(sorted(swift)) or '?'}): minimal SPH "
-             "and SPHENIX, cubic spline, 52 neighbours | spf runs at "
+             "and SPHENIX, cubic spline, 52 neighbours\nspf runs at "
              f"{_revisions(mine)} | printed a0", fontsize=6, color="0.35")
-    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    fig.tight_layout(rect=(0, 0.045, 1, 1))
     path = Path(out_dir) / FIGURE
     fig.savefig(path, dpi=110)
     plt.close(fig)
