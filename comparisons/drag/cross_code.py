@@ -246,7 +246,7 @@ def sentences(cols):
                                                          else -1)
 
     judged.append((f"eq. 4: a = {paper.EQ4_COEFFICIENT.value} +- "
-                   f"{paper.EQ4_COEFFICIENT.error} across Mach", eq4_verdict(spf),
+                   f"{paper.EQ4_COEFFICIENT.error} across Mach, both media", eq4_verdict(spf),
                    [eq4_verdict(cols[p]) for p in peers],
                    [eq4_side(cols[c]) for c in ("spf arithmetic", *peers)]))
     judged.append((MEDIA_CLAIM, media_verdict(spf), [media_verdict(cols[p]) for p in peers],
