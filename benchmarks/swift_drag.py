@@ -243,6 +243,35 @@ def reduce_spf_run(folder, destination):
     return rows
 
 
+def run_tables(folder, stems=None):
+    """Markdown: each stored SWIFT run's cost (its provenance) and its rows as spf's scorer
+    gives them (re-judged from the reduced series), one row per run; ``stems`` picks runs."""
+    from comparisons.harness.score_drag_reduced import score_reduced
+
+    cost = ["| scheme | run | steps | CPU s | wall s |", "|---|---|---|---|---|"]
+    scores = ["| code | run | R_eff [Mpc] | h_clump, h_hot, h_ij [kpc] | R_eff/h_ij | V_end/V_0 "
+              "| remoras | remora window samples | captured at last sample |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for scheme in SCHEMES:
+        for path in sorted((Path(folder) / scheme).glob("*.hdf5")):
+            if stems is not None and path.stem not in stems:
+                continue
+            rows, summary = score_reduced(path)
+            c = summary["provenance"]["cost"]
+            cost.append(f"| {scheme} | {path.stem} | {c['steps']:.0f} | {c['cpu_s']:.0f} | "
+                        f"{c['wall_s']:.0f} |")
+            r = {row.check: row for row in rows}
+            r_eff = r["R_eff"]
+            h = ", ".join(f"{r[k].measured * 1e3:.1f}" for k in ("h_clump", "h_hot", "h_ij"))
+            scores.append(
+                f"| {SCHEME_LABELS[scheme]} | {path.stem} | {r_eff.measured:.3f} +- "
+                f"{r_eff.tolerance:.3f} | {h} | "
+                f"{r_eff.measured / r['h_ij'].measured:.2f} | {r['V_end / V_0'].measured:.3f} | "
+                f"{r['remoras'].measured:.0f} | {r['remoras: window samples'].measured:.0f} | "
+                f"{r['hot particles captured at the last sample'].measured:.0f} |")
+    return "\n".join(cost) + "\n\n" + "\n".join(scores) + "\n"
+
+
 def folder_name(case):
     return case.replace("/", "_").replace(" ", "_")
 
@@ -275,7 +304,15 @@ def main(argv=None):
     parser.add_argument("--reduce", type=Path, metavar="DIR",
                         help="score each finished run and store its reduced series in "
                              "DIR/SCHEME/ (reference/peers/drag)")
+    parser.add_argument("--tables", type=Path, metavar="DIR",
+                        help="print each stored run's cost and scored rows in DIR "
+                             "(reference/peers/drag) as markdown, then stop; --cases picks runs")
     args = parser.parse_args(argv)
+    if args.tables is not None:
+        given = "--cases" in (sys.argv if argv is None else argv)
+        picked = {folder_name(case) for case in args.cases} if given else None
+        print(run_tables(args.tables, picked), end="")
+        return
     if args.figure is not None:
         import json
 

@@ -135,3 +135,24 @@ def test_the_other_medium_feeds_the_cross_code_section_not_table_1():
     kept = ablation.claiming(fake, params)
     assert [r.params["temperature_k"] for r in kept] == [1e8]
     assert len(ablation.claiming(fake)) == 2  # the fixed scene's runs are not filtered
+
+
+def test_the_record_s_tables_come_from_the_stored_files():
+    """benchmarks/swift_drag.py --tables: one cost and one score row per stored run picked, the
+    score row's R_eff/h_ij the scorer's R_eff over its h_ij."""
+    import importlib.util
+
+    from comparisons.harness.score_drag_reduced import score_reduced
+
+    path = cross_code.PEER_FOLDER / "minimal" / "M=1_x1_T=1e+08.hdf5"
+    if not path.exists():
+        pytest.skip("no SWIFT run of the other medium stored")
+    spec = importlib.util.spec_from_file_location(
+        "swift_drag", cross_code.PEER_FOLDER.parents[2] / "benchmarks" / "swift_drag.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    text = tool.run_tables(cross_code.PEER_FOLDER, {"M=1_x1_T=1e+08"})
+    lines = [line for line in text.splitlines() if "M=1_x1_T=1e+08 |" in line]
+    assert len(lines) == 4  # minimal and SPHENIX, a cost row and a score row each
+    rows = {r.check: r.measured for r in score_reduced(path)[0]}
+    assert f"| {rows['R_eff'] / rows['h_ij']:.2f} |" in lines[2]
