@@ -40,6 +40,7 @@ from spf.gravity.softening import SPLINE_CONVENTIONS  # noqa: E402
 from spf.snapshot import write_snapshot  # noqa: E402
 
 SCENE = "drag_decelerating"
+DEFAULT_CASE = "M=1/3 x1"  # the paper's remora and shell model
 SCHEMES = ("minimal", "sphenix")
 # SWIFT's cubic spline: kernel support H = gamma_K h_SWIFT (Dehnen & Aly 2012 Table 1, 3D).
 SWIFT_KERNEL_GAMMA = 1.825742
@@ -261,7 +262,7 @@ def run_tables(folder, stems=None):
             cost.append(f"| {scheme} | {path.stem} | {c['steps']:.0f} | {c['cpu_s']:.0f} | "
                         f"{c['wall_s']:.0f} |")
             r = {row.check: row for row in rows}
-            r_eff = r["R_eff"]
+            r_eff = r["R_eff"]  # an info row: its tolerance column holds the fit's error
             h = ", ".join(f"{r[k].measured * 1e3:.1f}" for k in ("h_clump", "h_hot", "h_ij"))
             scores.append(
                 f"| {SCHEME_LABELS[scheme]} | {path.stem} | {r_eff.measured:.3f} +- "
@@ -281,8 +282,9 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--swift-minimal", type=Path, help="SWIFT built --with-hydro=minimal")
     parser.add_argument("--swift-sphenix", type=Path, help="SWIFT built with SPHENIX")
-    parser.add_argument("--cases", nargs="+", default=["M=1/3 x1"],
-                        help="cases of drag_decelerating's full tier")
+    parser.add_argument("--cases", nargs="+",
+                        help="cases of drag_decelerating's full tier (runs: default "
+                             f"{DEFAULT_CASE!r}; --tables: every stored run)")
     parser.add_argument("--schemes", nargs="+", default=list(SCHEMES), choices=SCHEMES)
     parser.add_argument("--out", type=Path, help="folder of the runs (required but with --figure)")
     parser.add_argument("--threads", type=int, default=1)
@@ -309,8 +311,7 @@ def main(argv=None):
                              "(reference/peers/drag) as markdown, then stop; --cases picks runs")
     args = parser.parse_args(argv)
     if args.tables is not None:
-        given = "--cases" in (sys.argv if argv is None else argv)
-        picked = {folder_name(case) for case in args.cases} if given else None
+        picked = {folder_name(case) for case in args.cases} if args.cases else None
         print(run_tables(args.tables, picked), end="")
         return
     if args.figure is not None:
@@ -333,7 +334,7 @@ def main(argv=None):
     if args.out is None:
         parser.error("--out is required (the folder of the runs)")
     binaries = {"minimal": args.swift_minimal, "sphenix": args.swift_sphenix}
-    for case in args.cases:
+    for case in args.cases or [DEFAULT_CASE]:
         for scheme in args.schemes:
             folder = args.out / scheme / folder_name(case)
             if args.reduce is not None:

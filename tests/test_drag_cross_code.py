@@ -145,8 +145,7 @@ def test_the_record_s_tables_come_from_the_stored_files():
     from comparisons.harness.score_drag_reduced import score_reduced
 
     path = cross_code.PEER_FOLDER / "minimal" / "M=1_x1_T=1e+08.hdf5"
-    if not path.exists():
-        pytest.skip("no SWIFT run of the other medium stored")
+    assert path.exists(), f"{path} is committed with the repository (reference/peers/drag)"
     spec = importlib.util.spec_from_file_location(
         "swift_drag", cross_code.PEER_FOLDER.parents[2] / "benchmarks" / "swift_drag.py")
     tool = importlib.util.module_from_spec(spec)

@@ -137,9 +137,9 @@ def claiming(all_runs, params_class=None):
     medium (cases.OTHER_MEDIUM_MODELS, the cross-code section's) feeds no Table row."""
     from ..scenes import drag_decelerating
 
-    other_medium_possible = params_class is drag_decelerating.Params
+    decelerating = params_class is drag_decelerating.Params
     return [run for run in all_runs if run.params.get("compare_with_paper", True)
-            and not (other_medium_possible and not cases.in_paper_medium(run.params))]
+            and (not decelerating or cases.in_paper_medium(run.params))]
 
 
 def claiming_models(summaries, params_class):
