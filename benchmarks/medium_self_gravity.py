@@ -1,0 +1,170 @@
+"""Does drag_decelerating need the hot medium's gravity on itself? Paired seeds, with and without.
+
+    python benchmarks/medium_self_gravity.py --run DIR [--seeds 0 1 ...]   # the runs (spf run)
+    python benchmarks/medium_self_gravity.py --collect DIR                 # -> the JSON record
+    python benchmarks/medium_self_gravity.py                               # -> the markdown
+
+The model is drag_decelerating's M=1/3 x1 (500 km/s in 1e8 K gas; the longest of the paper's
+decelerating runs, where the wake's own gravity has longest to act), seed k meaning
+glass_seed = clump_seed = k, each seed run with ``medium_self_gravity`` true and false. A run
+folder's arm and seed are read from its params.json, never from its name.
+
+The rule was fixed before any run was read (RULE): the medium's gravity on itself is left out
+when, for R_eff and V_end/V_0 (the quantities the tier judges), the mean paired shift
+|mean(d_k)|, d_k = X(without) - X(with), is at most half the realisation scatter s (the standard
+deviation over seeds of the arm with it). The paired t = mean(d)/SE is reported for every
+quantity, judged or not.
+"""
+
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+RECORD = HERE / "results" / "medium_self_gravity.json"
+MARKDOWN = HERE / "results" / "medium_self_gravity.md"
+MODEL = {"temperature_k": "1e8", "velocity_kms": "500"}
+JUDGED = ("R_eff", "V_end / V_0")
+QUANTITIES = (*JUDGED, "remoras", "correlation shell: radius",
+              "correlation shell: 1 + xi at the peak")
+SHIFT_OF_SCATTER = 0.5  # RULE: a shift of at most half the realisation scatter is left out
+RULE = ("left out when, for R_eff and V_end/V_0, |mean paired shift| <= "
+        f"{SHIFT_OF_SCATTER} x the realisation scatter of the runs with it")
+
+
+def run(folder, seeds):
+    """Each seed with and without the medium's self-gravity, two at a time (spf run)."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    commands = []
+    for seed in seeds:
+        for arm in ("true", "false"):
+            sets = [*(f"{k}={v}" for k, v in MODEL.items()), f"glass_seed={seed}",
+                    f"clump_seed={seed}", f"medium_self_gravity={arm}"]
+            commands.append(["spf", "run", "drag_decelerating",
+                             *(a for s in sets for a in ("--set", s)),
+                             "--out", str(folder / f"seed{seed}_self_gravity_{arm}")])
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    running = []
+    for command in commands:
+        while len(running) >= 2:
+            running.pop(0).wait()
+        print(" ".join(command), flush=True)
+        running.append(subprocess.Popen(command, env=env))
+    for process in running:
+        process.wait()
+
+
+def collect(folders):
+    """The record's runs from their folders (metrics.json and params.json)."""
+    runs = []
+    for folder in sorted(Path(f) for f in folders):
+        params = json.loads((folder / "params.json").read_text())
+        metrics = json.loads((folder / "metrics.json").read_text())
+        p = params["parameters"]
+        if params["scene"] != "drag_decelerating" or (p["temperature_k"], p["velocity_kms"]) != (
+                float(MODEL["temperature_k"]), float(MODEL["velocity_kms"])):
+            raise SystemExit(f"{folder}: not drag_decelerating's M=1/3 x1 model")
+        if p["glass_seed"] != p["clump_seed"]:
+            raise SystemExit(f"{folder}: glass_seed {p['glass_seed']} != clump_seed "
+                             f"{p['clump_seed']}")
+        values = {}
+        for row in metrics["checks"]:
+            values.setdefault(row["check"], row["measured"])
+        runs.append({"seed": p["glass_seed"], "self_gravity": p["medium_self_gravity"],
+                     "values": {q: values[q] for q in QUANTITIES},
+                     "wall_s": metrics["wall_s"], "steps": metrics["steps"],
+                     "particle_updates": metrics["particle_updates"],
+                     "code_hash": metrics["code_hash"], "git_revision": metrics["git_revision"],
+                     "clean": metrics["clean"]})
+    return {"model": "drag_decelerating M=1/3 x1 (500 km/s, 1e8 K)", "rule": RULE,
+            "runs": sorted(runs, key=lambda r: (r["seed"], not r["self_gravity"]))}
+
+
+def paired(record):
+    """{quantity: dict(with, without, shift, se, t, scatter)} over the seeds run in both arms."""
+    arms = {(r["seed"], r["self_gravity"]): r for r in record["runs"]}
+    seeds = sorted(s for s, g in arms if g and (s, False) in arms)
+    out = {}
+    for q in QUANTITIES:
+        on = [arms[s, True]["values"][q] for s in seeds]
+        off = [arms[s, False]["values"][q] for s in seeds]
+        d = [b - a for a, b in zip(on, off)]
+        shift = statistics.mean(d)
+        se = statistics.stdev(d) / math.sqrt(len(d))
+        out[q] = {"with": statistics.mean(on), "without": statistics.mean(off), "shift": shift,
+                  "se": se, "t": shift / se if se else math.inf,
+                  "scatter": statistics.stdev(on), "per_seed": d}
+    # run time only where both arms were made in one sitting (one revision): equal load
+    timed = [s for s in seeds if arms[s, True]["git_revision"] == arms[s, False]["git_revision"]]
+    wall = {g: sum(arms[s, g]["wall_s"] for s in timed) for g in (True, False)}
+    return seeds, out, (timed, wall)
+
+
+def markdown(record):
+    seeds, rows, (timed, wall) = paired(record)
+    hashes = sorted({r["code_hash"] for r in record["runs"]})
+    lines = [
+        "# drag_decelerating with and without the hot medium's gravity on itself",
+        "",
+        f"Generated by `python3 benchmarks/medium_self_gravity.py` from medium_self_gravity.json "
+        f"({len(record['runs'])} runs of {record['model']}, seeds {seeds[0]}-{seeds[-1]}, each "
+        f"with and without; run code {', '.join(hashes)}, every run from a clean tree: "
+        f"{all(r['clean'] for r in record['runs'])}).",
+        "",
+        f"Rule, fixed before any run was read: the medium's self-gravity is {record['rule']}. "
+        "d = value without - value with, per seed; SE its standard error over the seeds; "
+        "scatter: the standard deviation over the seeds of the runs with it.",
+        "",
+        "| quantity | with (mean) | without (mean) | shift | SE | t | shift / scatter | "
+        "judged |",
+        "|---|---|---|---|---|---|---|---|"]
+    for q, r in rows.items():
+        lines.append(f"| {q} | {r['with']:.4g} | {r['without']:.4g} | {r['shift']:+.3g} | "
+                     f"{r['se']:.2g} | {r['t']:+.2f} | {abs(r['shift']) / r['scatter']:.2f} | "
+                     f"{'yes' if q in JUDGED else 'no'} |")
+    lines += ["", "Per seed, d:", "",
+              "| quantity | " + " | ".join(f"seed {s}" for s in seeds) + " |",
+              "|---|" + "---|" * len(seeds)]
+    for q, r in rows.items():
+        lines.append(f"| {q} | " + " | ".join(f"{x:+.3g}" for x in r["per_seed"]) + " |")
+    verdict = all(abs(rows[q]["shift"]) <= SHIFT_OF_SCATTER * rows[q]["scatter"]
+                  for q in JUDGED)
+    lines += ["", f"Verdict: {'leave it out' if verdict else 'keep it'} "
+              f"(the rule {'holds' if verdict else 'fails'} for "
+              f"{' and '.join(JUDGED)}). Run time of seeds "
+              f"{', '.join(map(str, timed))} (both arms made in one sitting, two runs at a time "
+              f"on 2 cores): {wall[True] / 3600:.2f} h with it, {wall[False] / 3600:.2f} h "
+              f"without ({wall[True] / wall[False]:.2f}x)."]
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--run", metavar="DIR", help="make the runs in DIR")
+    parser.add_argument("--seeds", type=int, nargs="*", default=list(range(8)),
+                        help="seeds to run (0-7)")
+    parser.add_argument("--collect", metavar="DIR", nargs="+",
+                        help="run folders to write the JSON record from")
+    parser.add_argument("--record", default=str(RECORD), help="the JSON record (read/written)")
+    parser.add_argument("--write", action="store_true", help=f"write {MARKDOWN.name}")
+    args = parser.parse_args()
+    if args.run:
+        run(args.run, args.seeds)
+        return
+    if args.collect:
+        Path(args.record).write_text(json.dumps(collect(args.collect), indent=1) + "\n")
+        return
+    text = markdown(json.loads(Path(args.record).read_text()))
+    if args.write:
+        MARKDOWN.write_text(text)
+    sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()
