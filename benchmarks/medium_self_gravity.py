@@ -9,11 +9,15 @@ decelerating runs, where the wake's own gravity has longest to act), seed k mean
 glass_seed = clump_seed = k, each seed run with ``medium_self_gravity`` true and false. A run
 folder's arm and seed are read from its params.json, never from its name.
 
-The rule was fixed before any run was read (RULE): the medium's gravity on itself is left out
-when, for R_eff and V_end/V_0 (the quantities the tier judges), the mean paired shift
-|mean(d_k)|, d_k = X(without) - X(with), is at most half the realisation scatter s (the standard
-deviation over seeds of the arm with it). The paired t = mean(d)/SE is reported for every
-quantity, judged or not.
+The rule was fixed before any run was read: the medium's gravity on itself is left out when,
+for R_eff and V_end/V_0, the mean paired shift |mean(d_k)|, d_k = X(without) - X(with), is at
+most half the realisation scatter s (the standard deviation over seeds of the arm with it).
+That rule named R_eff and V_end/V_0 as the quantities the tier judges; the tier also judges the
+remora counts (Mach 1/3 within a factor 2 of 44; Mach 1 "none", at most 2), and the rebuild
+without the medium's gravity flipped the Mach-1 verdict. So the record states the verdict of
+the rule as fixed and of the same rule over every quantity the tier judges (TIER_JUDGED),
+corrected after the runs and said so, with the Mach 1 x1 model's three seeds from the reports
+beside the Mach 1/3 test. The paired t = mean(d)/SE is reported for every quantity.
 """
 
 import argparse
@@ -29,7 +33,9 @@ HERE = Path(__file__).resolve().parent
 RECORD = HERE / "results" / "medium_self_gravity.json"
 MARKDOWN = HERE / "results" / "medium_self_gravity.md"
 MODEL = {"temperature_k": "1e8", "velocity_kms": "500"}
-JUDGED = ("R_eff", "V_end / V_0")
+MODELS = {(1e8, 500.0): "M=1/3 x1", (1e7, 500.0): "M=1 x1"}  # (T [K], V [km/s]): the name
+JUDGED = ("R_eff", "V_end / V_0")  # as the rule was fixed
+TIER_JUDGED = (*JUDGED, "remoras")  # what the tier judges (comparisons.drag.decelerating_rows)
 QUANTITIES = (*JUDGED, "remoras", "correlation shell: radius",
               "correlation shell: 1 + xi at the peak")
 SHIFT_OF_SCATTER = 0.5  # RULE: a shift of at most half the realisation scatter is left out
@@ -67,28 +73,30 @@ def collect(folders):
         params = json.loads((folder / "params.json").read_text())
         metrics = json.loads((folder / "metrics.json").read_text())
         p = params["parameters"]
-        if params["scene"] != "drag_decelerating" or (p["temperature_k"], p["velocity_kms"]) != (
-                float(MODEL["temperature_k"]), float(MODEL["velocity_kms"])):
-            raise SystemExit(f"{folder}: not drag_decelerating's M=1/3 x1 model")
+        model = MODELS.get((p["temperature_k"], p["velocity_kms"]))
+        if params["scene"] != "drag_decelerating" or model is None:
+            raise SystemExit(f"{folder}: not one of drag_decelerating's models {MODELS}")
         if p["glass_seed"] != p["clump_seed"]:
             raise SystemExit(f"{folder}: glass_seed {p['glass_seed']} != clump_seed "
                              f"{p['clump_seed']}")
         values = {}
         for row in metrics["checks"]:
             values.setdefault(row["check"], row["measured"])
-        runs.append({"seed": p["glass_seed"], "self_gravity": p["medium_self_gravity"],
+        runs.append({"model": model, "seed": p["glass_seed"], "self_gravity": p["medium_self_gravity"],
                      "values": {q: values[q] for q in QUANTITIES},
                      "wall_s": metrics["wall_s"], "steps": metrics["steps"],
                      "particle_updates": metrics["particle_updates"],
                      "code_hash": metrics["code_hash"], "git_revision": metrics["git_revision"],
                      "clean": metrics["clean"]})
-    return {"model": "drag_decelerating M=1/3 x1 (500 km/s, 1e8 K)", "rule": RULE,
-            "runs": sorted(runs, key=lambda r: (r["seed"], not r["self_gravity"]))}
+    return {"rule": RULE, "runs": sorted(runs, key=lambda r: (r["model"], r["seed"],
+                                                             not r["self_gravity"]))}
 
 
-def paired(record):
-    """{quantity: dict(with, without, shift, se, t, scatter)} over the seeds run in both arms."""
-    arms = {(r["seed"], r["self_gravity"]): r for r in record["runs"]}
+def paired(record, model="M=1/3 x1"):
+    """(seeds, {quantity: dict(with, without, shift, se, t, scatter, per_seed)}, (timed seeds,
+    {arm: wall s})) of one model over the seeds run in both arms."""
+    arms = {(r["seed"], r["self_gravity"]): r for r in record["runs"]
+            if r.get("model", "M=1/3 x1") == model}
     seeds = sorted(s for s, g in arms if g and (s, False) in arms)
     out = {}
     for q in QUANTITIES:
@@ -106,41 +114,59 @@ def paired(record):
     return seeds, out, (timed, wall)
 
 
+def holds(rows, quantities):
+    """The rule: every quantity's |mean shift| at most SHIFT_OF_SCATTER x its scatter."""
+    return all(abs(rows[q]["shift"]) <= SHIFT_OF_SCATTER * rows[q]["scatter"] for q in quantities)
+
+
 def markdown(record):
-    seeds, rows, (timed, wall) = paired(record)
+    models = sorted({r.get("model", "M=1/3 x1") for r in record["runs"]}, reverse=True)
     hashes = sorted({r["code_hash"] for r in record["runs"]})
     lines = [
         "# drag_decelerating with and without the hot medium's gravity on itself",
         "",
         f"Generated by `python3 benchmarks/medium_self_gravity.py` from medium_self_gravity.json "
-        f"({len(record['runs'])} runs of {record['model']}, seeds {seeds[0]}-{seeds[-1]}, each "
-        f"with and without; run code {', '.join(hashes)}, every run from a clean tree: "
-        f"{all(r['clean'] for r in record['runs'])}).",
+        f"({len(record['runs'])} runs: {', '.join(models)}, each seed with and without; run "
+        f"code {', '.join(hashes)}, which differ in that parameter's default alone; every run "
+        f"from a clean tree: {all(r['clean'] for r in record['runs'])}).",
         "",
         f"Rule, fixed before any run was read: the medium's self-gravity is {record['rule']}. "
         "d = value without - value with, per seed; SE its standard error over the seeds; "
-        "scatter: the standard deviation over the seeds of the runs with it.",
-        "",
-        "| quantity | with (mean) | without (mean) | shift | SE | t | shift / scatter | "
-        "judged |",
-        "|---|---|---|---|---|---|---|---|"]
-    for q, r in rows.items():
-        lines.append(f"| {q} | {r['with']:.4g} | {r['without']:.4g} | {r['shift']:+.3g} | "
-                     f"{r['se']:.2g} | {r['t']:+.2f} | {abs(r['shift']) / r['scatter']:.2f} | "
-                     f"{'yes' if q in JUDGED else 'no'} |")
-    lines += ["", "Per seed, d:", "",
-              "| quantity | " + " | ".join(f"seed {s}" for s in seeds) + " |",
-              "|---|" + "---|" * len(seeds)]
-    for q, r in rows.items():
-        lines.append(f"| {q} | " + " | ".join(f"{x:+.3g}" for x in r["per_seed"]) + " |")
-    verdict = all(abs(rows[q]["shift"]) <= SHIFT_OF_SCATTER * rows[q]["scatter"]
-                  for q in JUDGED)
-    lines += ["", f"Verdict: {'leave it out' if verdict else 'keep it'} "
-              f"(the rule {'holds' if verdict else 'fails'} for "
-              f"{' and '.join(JUDGED)}). Run time of seeds "
-              f"{', '.join(map(str, timed))} (both arms made in one sitting, two runs at a time "
-              f"on 2 cores): {wall[True] / 3600:.2f} h with it, {wall[False] / 3600:.2f} h "
-              f"without ({wall[True] / wall[False]:.2f}x)."]
+        "scatter: the standard deviation over the seeds of the runs with it.", ""]
+    verdicts = {}
+    for model in models:
+        seeds, rows, (timed, wall) = paired(record, model)
+        verdicts[model] = (holds(rows, JUDGED), holds(rows, TIER_JUDGED))
+        lines += [f"## {model}, seeds {', '.join(map(str, seeds))}", "",
+                  "| quantity | with (mean) | without (mean) | shift | SE | t | shift / scatter | "
+                  "judged by the tier |", "|---|---|---|---|---|---|---|---|"]
+        for q, r in rows.items():
+            lines.append(f"| {q} | {r['with']:.4g} | {r['without']:.4g} | {r['shift']:+.3g} | "
+                         f"{r['se']:.2g} | {r['t']:+.2f} | "
+                         f"{abs(r['shift']) / r['scatter'] if r['scatter'] else math.inf:.2f} | "
+                         f"{'yes' if q in TIER_JUDGED else 'no'} |")
+        lines += ["", "| d per seed | " + " | ".join(f"seed {s}" for s in seeds) + " |",
+                  "|---|" + "---|" * len(seeds)]
+        for q, r in rows.items():
+            lines.append(f"| {q} | " + " | ".join(f"{x:+.3g}" for x in r["per_seed"]) + " |")
+        if timed:
+            lines += ["", f"Run time of seeds {', '.join(map(str, timed))} (both arms made in "
+                      f"one sitting, two runs at a time on 2 cores): {wall[True] / 3600:.2f} h "
+                      f"with it, {wall[False] / 3600:.2f} h without "
+                      f"({wall[True] / wall[False]:.2f}x)."]
+        lines.append("")
+    as_fixed = all(v[0] for v in verdicts.values())
+    corrected = all(v[1] for v in verdicts.values())
+    lines += [f"Verdict of the rule as fixed ({' and '.join(JUDGED)}): "
+              f"{'leave it out' if as_fixed else 'keep it'}.",
+              "",
+              f"Verdict over every quantity the tier judges ({', '.join(TIER_JUDGED)}; corrected "
+              f"after the runs, because the rule as fixed left out the remora counts the tier "
+              f"also judges): {'leave it out' if corrected else 'keep it'}"
+              + ("" if corrected else " (" + "; ".join(
+                  f"{m}: {', '.join(q for q in TIER_JUDGED if q not in JUDGED)} beyond "
+                  f"{SHIFT_OF_SCATTER} x the scatter" for m, v in verdicts.items() if not v[1])
+                 + ")") + "."]
     return "\n".join(lines) + "\n"
 
 

@@ -23,21 +23,26 @@ def test_committed_markdown_is_generated_from_the_committed_runs():
     assert tool.MARKDOWN.read_text() == tool.markdown(record)
 
 
-def test_rule_keeps_self_gravity_when_leaving_it_out_shifts_r_eff_by_the_scatter():
+def test_rule_keeps_self_gravity_when_leaving_it_out_shifts_a_judged_quantity():
     tool = _tool()
     record = json.loads(tool.RECORD.read_text())
-    assert "Verdict: leave it out" in tool.markdown(record)
-    shifted = copy.deepcopy(record)
+    text = tool.markdown(record)
+    assert "Verdict of the rule as fixed (R_eff and V_end / V_0): leave it out" in text
+    assert "every quantity the tier judges" in text and text.rstrip().endswith(").")
     _, rows, _ = tool.paired(record)
+    assert tool.holds(rows, tool.JUDGED) and not tool.holds(rows, tool.TIER_JUDGED)
+    shifted = copy.deepcopy(record)
     for run in shifted["runs"]:  # a known-bad arm: R_eff off by one realisation scatter
-        if not run["self_gravity"]:
+        if not run["self_gravity"] and run["model"] == "M=1/3 x1":
             run["values"]["R_eff"] += rows["R_eff"]["scatter"]
-    assert "Verdict: keep it" in tool.markdown(shifted)
+    _, shifted_rows, _ = tool.paired(shifted)
+    assert not tool.holds(shifted_rows, tool.JUDGED)
+    assert "Verdict of the rule as fixed (R_eff and V_end / V_0): keep it" in tool.markdown(shifted)
 
 
 def test_paired_shift_is_the_mean_of_the_per_seed_differences():
     tool = _tool()
-    runs = [{"seed": s, "self_gravity": g, "wall_s": 1.0, "git_revision": "r",
+    runs = [{"model": "M=1/3 x1", "seed": s, "self_gravity": g, "wall_s": 1.0, "git_revision": "r",
              "values": {q: (s + (0.5 if not g else 0.0)) for q in tool.QUANTITIES}}
             for s in range(4) for g in (True, False)]
     seeds, rows, _ = tool.paired({"runs": runs})

@@ -37,10 +37,11 @@ METRICS_VERSION = 2
 class Params(setup.DragParams):
     transient_fraction: float = parameter(0.1, "the fit skips this first fraction of the run "
                                           "(the flow forming)", minimum=0.0, below=1.0)
-    # medium_self_gravity: off, as in drag_fixed (setup.gravity). Eight paired seeds of the
-    # M=1/3 x1 model with and without it moved R_eff and V_end/V_0 by well under half their
-    # realisation scatter, the rule fixed before the runs (the record, generated from the runs:
-    # benchmarks/results/medium_self_gravity.md by benchmarks/medium_self_gravity.py).
+    # Kept on here (drag_fixed leaves it out): without it the M=1/3 x1 radius rose in all three
+    # seeds (+1.5 %, t = 2.4) and the remora counts with it (benchmarks/results/drag_speed.md):
+    # within the seed scatter, but not shown equal, so the paper's all-pairs AP3M stays
+    medium_self_gravity: bool = parameter(True, "include the gravity of the hot medium on "
+                                          "itself (the paper's AP3M computes every pair)")
 
 
 initial_conditions = setup.initial_conditions
