@@ -92,22 +92,25 @@ def collect(folders):
                                                              not r["self_gravity"]))}
 
 
+def paired_shift(on, off):
+    """Paired seeds of a reference arm (on) and a changed one (off): the means, the mean shift
+    d = off - on with its standard error and t, the reference arm's scatter over the seeds."""
+    d = [b - a for a, b in zip(on, off)]
+    shift = statistics.mean(d)
+    se = statistics.stdev(d) / math.sqrt(len(d))
+    return {"with": statistics.mean(on), "without": statistics.mean(off), "shift": shift,
+            "se": se, "t": shift / se if se else math.inf, "scatter": statistics.stdev(on),
+            "per_seed": d}
+
+
 def paired(record, model="M=1/3 x1"):
     """(seeds, {quantity: dict(with, without, shift, se, t, scatter, per_seed)}, (timed seeds,
     {arm: wall s})) of one model over the seeds run in both arms."""
     arms = {(r["seed"], r["self_gravity"]): r for r in record["runs"]
             if r.get("model", "M=1/3 x1") == model}
     seeds = sorted(s for s, g in arms if g and (s, False) in arms)
-    out = {}
-    for q in QUANTITIES:
-        on = [arms[s, True]["values"][q] for s in seeds]
-        off = [arms[s, False]["values"][q] for s in seeds]
-        d = [b - a for a, b in zip(on, off)]
-        shift = statistics.mean(d)
-        se = statistics.stdev(d) / math.sqrt(len(d))
-        out[q] = {"with": statistics.mean(on), "without": statistics.mean(off), "shift": shift,
-                  "se": se, "t": shift / se if se else math.inf,
-                  "scatter": statistics.stdev(on), "per_seed": d}
+    out = {q: paired_shift([arms[s, True]["values"][q] for s in seeds],
+                           [arms[s, False]["values"][q] for s in seeds]) for q in QUANTITIES}
     # run time only where both arms were made in one sitting (one revision): equal load
     timed = [s for s in seeds if arms[s, True]["git_revision"] == arms[s, False]["git_revision"]]
     wall = {g: sum(arms[s, g]["wall_s"] for s in timed) for g in (True, False)}

@@ -1,5 +1,6 @@
-"""benchmarks/medium_self_gravity.py: the committed record is the script's output of its data,
-and its rule keeps the medium's gravity when leaving it out shifts a judged quantity."""
+"""The paired-seed records of benchmarks/ (medium_self_gravity.py, drag_time_stepping.py): each
+committed markdown is its script's output of the committed data, and the rule keeps the reference
+arm when the change shifts a judged quantity."""
 
 import copy
 import importlib.util
@@ -9,9 +10,8 @@ from pathlib import Path
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
-def _tool():
-    spec = importlib.util.spec_from_file_location("medium_self_gravity",
-                                                  BENCHMARKS / "medium_self_gravity.py")
+def _tool(name="medium_self_gravity"):
+    spec = importlib.util.spec_from_file_location(name, BENCHMARKS / f"{name}.py")
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
     return tool
@@ -48,3 +48,16 @@ def test_paired_shift_is_the_mean_of_the_per_seed_differences():
     seeds, rows, _ = tool.paired({"runs": runs})
     assert seeds == [0, 1, 2, 3]
     assert rows["R_eff"]["shift"] == 0.5 and rows["R_eff"]["per_seed"] == [0.5] * 4
+
+
+def test_time_stepping_record_is_generated_from_its_runs_and_judged_by_the_same_rule():
+    tool = _tool("drag_time_stepping")
+    record = json.loads(tool.RECORD.read_text())
+    text = tool.markdown(record)
+    assert tool.MARKDOWN.read_text() == text
+    equal = copy.deepcopy(record)  # a known-good change: the individual arm equal to the global
+    by_seed = {r["seed"]: r for r in equal["runs"] if r["time_stepping"] == "global"}
+    for run in equal["runs"]:
+        if run["time_stepping"] == "individual":
+            run["values"] = dict(by_seed[run["seed"]]["values"])
+    assert "the results are kept" in tool.markdown(equal)
