@@ -58,8 +58,9 @@ def markdown(record):
              f"(set 5, {record['runs'][0]['temperature_k']:.0e} K, "
              f"{record['runs'][0]['velocity_kms']} km/s, {record['runs'][0]['symmetrisation']}; "
              f"seeds {', '.join(map(str, seeds))}; run code "
-             f"{', '.join(sorted({r['code_hash'] for r in record['runs']}))}, one numba thread "
-             "each, two runs at a time on 2 cores).", "",
+             f"{', '.join(sorted({r['code_hash'] for r in record['runs']}))}, its files clean "
+             f"in every run: {all(r['clean'] for r in record['runs'])}; one numba thread each, "
+             "two runs at a time on 2 cores).", "",
              "| quantity | global (mean) | individual (mean) | shift | SE | t | "
              "shift / scatter | judged |", "|---|---|---|---|---|---|---|---|"]
     for q, r in rows.items():
