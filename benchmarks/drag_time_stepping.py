@@ -22,22 +22,30 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from medium_self_gravity import SHIFT_OF_SCATTER, paired_shift  # noqa: E402
 
+from spf.physics import Hydro  # noqa: E402
+
 RECORD = HERE / "results" / "drag_time_stepping.json"
 MARKDOWN = HERE / "results" / "drag_time_stepping.md"
 JUDGED = ("drag", "R_eff / h_ij")  # set 5's drag and eq. 4's ratio (comparisons.drag.fixed_rows)
 QUANTITIES = (*JUDGED, "remoras")
+CAPPED_DT = 1e-6  # internal time units: below the clump's Courant step (~1.4e-6 here), so that
+# a run capped at it has every particle in one bin (the "scheme alone" comparison)
 
 
 def collect(folders):
     runs = []
     for folder in sorted(Path(f) for f in folders):
         metrics = json.loads((folder / "metrics.json").read_text())
+        options = json.loads((folder / "params.json").read_text())["run_options"]
         p = metrics["parameters"]
         values = {}
         for row in metrics["checks"]:
             values.setdefault(row["check"], row["measured"])
         values["R_eff / h_ij"] = values["R_eff"] / values["h_ij"]
-        runs.append({"seed": p["glass_seed"], "time_stepping": metrics["time_stepping"],
+        arm = (metrics["time_stepping"]
+               + (f" dt_max={options['dt_max']:g}" if "dt_max" in options else "")
+               + (f" courant={p['courant']:g}" if p["courant"] != Hydro.courant else ""))
+        runs.append({"seed": p["glass_seed"], "time_stepping": arm,
                      "values": {q: values[q] for q in QUANTITIES}, "wall_s": metrics["wall_s"],
                      "steps": metrics["steps"], "particle_updates": metrics["particle_updates"],
                      "code_hash": metrics["code_hash"], "git_revision": metrics["git_revision"],
@@ -84,7 +92,39 @@ def markdown(record):
               f"particle updates and take {wall['global'] / wall['individual']:.2f}x less wall "
               "time (medians; the first individual run also compiled its kernels). Verdict by "
               f"the rule: {'the results are kept' if keeps else 'the results move'} ({ratios})."]
+    others = sorted({r["time_stepping"] for r in record["runs"]} - {"global", "individual"})
+    if others:
+        lines += ["", "Further arms (exploratory, after the comparison above; their seeds only), "
+                  "against the global runs of the same seeds:", "",
+                  "| arm | seeds | drag, mean shift | SE | R_eff / h_ij, mean shift | SE | "
+                  "particle updates (mean) |", "|---|---|---|---|---|---|---|"]
+        for arm in others:
+            mine = sorted(s for s, m in arms if m == arm and (s, "global") in arms)
+            shifts = {q: paired_shift([arms[s, "global"]["values"][q] for s in mine],
+                                      [arms[s, arm]["values"][q] for s in mine]) for q in JUDGED}
+            updates_arm = statistics.mean(arms[s, arm]["particle_updates"] for s in mine)
+            lines.append(f"| {arm} | {', '.join(map(str, mine))} | "
+                         + " | ".join(f"{shifts[q]['shift']:+.3g} | {shifts[q]['se']:.2g}"
+                                      for q in JUDGED) + f" | {updates_arm:,.0f} |")
+    lines += _scheme_alone(arms)
     return "\n".join(lines) + "\n"
+
+
+def _scheme_alone(arms):
+    """The individual scheme against the global one at one step for everyone: both capped at
+    CAPPED_DT, where the cap (below every particle's own limit) puts every particle in one bin,
+    so that the binning and the step size are the same in both and only the scheme differs."""
+    reference, changed = (f"global dt_max={CAPPED_DT:g}", f"individual dt_max={CAPPED_DT:g}")
+    seeds = sorted(s for s, m in arms if m == changed and (s, reference) in arms)
+    if len(seeds) < 2:
+        return []
+    rows = {q: paired_shift([arms[s, reference]["values"][q] for s in seeds],
+                            [arms[s, changed]["values"][q] for s in seeds]) for q in JUDGED}
+    return ["", f"The scheme alone ({changed} against {reference}, seeds "
+            f"{', '.join(map(str, seeds))}): " + "; ".join(
+                f"{q} {rows[q]['shift']:+.3g} +- {rows[q]['se']:.2g} (t = {rows[q]['t']:+.2f}, "
+                f"{abs(rows[q]['shift']) / rows[q]['scatter']:.2f} x the scatter)" for q in JUDGED)
+            + "."]
 
 
 def main():
