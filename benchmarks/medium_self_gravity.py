@@ -29,6 +29,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from comparisons.common.profiles import measured_value
+
 HERE = Path(__file__).resolve().parent
 RECORD = HERE / "results" / "medium_self_gravity.json"
 MARKDOWN = HERE / "results" / "medium_self_gravity.md"
@@ -79,11 +81,9 @@ def collect(folders):
         if p["glass_seed"] != p["clump_seed"]:
             raise SystemExit(f"{folder}: glass_seed {p['glass_seed']} != clump_seed "
                              f"{p['clump_seed']}")
-        values = {}
-        for row in metrics["checks"]:
-            values.setdefault(row["check"], row["measured"])
-        runs.append({"model": model, "seed": p["glass_seed"], "self_gravity": p["medium_self_gravity"],
-                     "values": {q: values[q] for q in QUANTITIES},
+        runs.append({"model": model, "seed": p["glass_seed"],
+                     "self_gravity": p["medium_self_gravity"],
+                     "values": {q: measured_value(metrics, q) for q in QUANTITIES},
                      "wall_s": metrics["wall_s"], "steps": metrics["steps"],
                      "particle_updates": metrics["particle_updates"],
                      "code_hash": metrics["code_hash"], "git_revision": metrics["git_revision"],
@@ -107,7 +107,7 @@ def paired(record, model="M=1/3 x1"):
     """(seeds, {quantity: dict(with, without, shift, se, t, scatter, per_seed)}, (timed seeds,
     {arm: wall s})) of one model over the seeds run in both arms."""
     arms = {(r["seed"], r["self_gravity"]): r for r in record["runs"]
-            if r.get("model", "M=1/3 x1") == model}
+            if r["model"] == model}
     seeds = sorted(s for s, g in arms if g and (s, False) in arms)
     out = {q: paired_shift([arms[s, True]["values"][q] for s in seeds],
                            [arms[s, False]["values"][q] for s in seeds]) for q in QUANTITIES}
@@ -117,13 +117,20 @@ def paired(record, model="M=1/3 x1"):
     return seeds, out, (timed, wall)
 
 
+def shift_row(quantity, r, judged):
+    """A markdown table row of one quantity's paired_shift: means, shift, SE, t, shift/scatter."""
+    ratio = abs(r["shift"]) / r["scatter"] if r["scatter"] else math.inf
+    return (f"| {quantity} | {r['with']:.4g} | {r['without']:.4g} | {r['shift']:+.3g} | "
+            f"{r['se']:.2g} | {r['t']:+.2f} | {ratio:.2f} | {'yes' if judged else 'no'} |")
+
+
 def holds(rows, quantities):
     """The rule: every quantity's |mean shift| at most SHIFT_OF_SCATTER x its scatter."""
     return all(abs(rows[q]["shift"]) <= SHIFT_OF_SCATTER * rows[q]["scatter"] for q in quantities)
 
 
 def markdown(record):
-    models = sorted({r.get("model", "M=1/3 x1") for r in record["runs"]}, reverse=True)
+    models = sorted({r["model"] for r in record["runs"]}, reverse=True)
     hashes = sorted({r["code_hash"] for r in record["runs"]})
     lines = [
         "# drag_decelerating with and without the hot medium's gravity on itself",
@@ -143,11 +150,7 @@ def markdown(record):
         lines += [f"## {model}, seeds {', '.join(map(str, seeds))}", "",
                   "| quantity | with (mean) | without (mean) | shift | SE | t | shift / scatter | "
                   "judged by the tier |", "|---|---|---|---|---|---|---|---|"]
-        for q, r in rows.items():
-            lines.append(f"| {q} | {r['with']:.4g} | {r['without']:.4g} | {r['shift']:+.3g} | "
-                         f"{r['se']:.2g} | {r['t']:+.2f} | "
-                         f"{abs(r['shift']) / r['scatter'] if r['scatter'] else math.inf:.2f} | "
-                         f"{'yes' if q in TIER_JUDGED else 'no'} |")
+        lines += [shift_row(q, r, q in TIER_JUDGED) for q, r in rows.items()]
         lines += ["", "| d per seed | " + " | ".join(f"seed {s}" for s in seeds) + " |",
                   "|---|" + "---|" * len(seeds)]
         for q, r in rows.items():
