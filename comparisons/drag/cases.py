@@ -270,3 +270,25 @@ def decelerating_tiers(params_class):
     """drag_decelerating's cases per tier (no quick case: a decelerating run is hours long)."""
     return {"quick": {}, "full": decelerating_full_cases(params_class),
             "ablation": ablation_cases(DECELERATING_CLAIM_MODELS, params_class)}
+
+
+# The drag mechanism's settings (scene drag_mechanism, docs/mechanism_plan.md): the defaults,
+# the h-response settings, and the engine options the ablation had not tried, one at a time:
+# eta^2 a decade either side of Monaghan's 0.01 (it softens mu_ij where r_ij << h_ij, as at the
+# clump's surface) and the Balsara switch on (it damps the viscosity in shear). The grad-h
+# equations are left out: each particle's own kernel has no pair mean of h, so the four means
+# would differ only in the viscosity, and the spread would not be the paper's.
+MECHANISM_SETTINGS = ({}, *H_RESPONSE_SETTINGS, {"eta2": 0.001}, {"eta2": 0.1},
+                      {"balsara": True})
+
+
+def mechanism_tiers(params_class):
+    """drag_mechanism's cases: set 5 (Mach 1, PRIMARY_T) in every mean at every
+    MECHANISM_SETTINGS, three realisations (no quick case: the tests run the measurement)."""
+    out = {}
+    for setting in MECHANISM_SETTINGS:
+        for name in SYMMETRISATIONS:
+            out.update(realised(f"{setting_label(setting)} | set5 {name}", {
+                "symmetrisation": name, "temperature_k": PRIMARY_T,
+                "velocity_kms": velocity(1.0, PRIMARY_T), **setting}))
+    return {"quick": {}, "full": merged(out, params_class)}
