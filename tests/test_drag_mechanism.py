@@ -1,0 +1,154 @@
+"""The drag mechanism's diagnostics (comparisons.drag.diagnostics) and the pinning rule
+(comparisons.drag.mechanism) on inputs with known answers, before they describe any run."""
+
+import numpy as np
+import pytest
+
+from comparisons.drag import diagnostics, mechanism
+from spf.integrator import run
+from spf.particles import Box, Particles
+from spf.physics import ConstantVelocity, GroupNeighbourhood, Gravity, Hydro
+
+POISSON_SIGMAS = 4.0  # a uniform medium's n/n0 lies within 4 Poisson sigmas of 1 in every bin
+
+
+def _record(offsets_per_sample, n_others, velocity=(1.0, 0.0, 0.0), fields=None):
+    """A HotNeighbourhood result built by hand: one (k, 3) offset array per sample."""
+    sizes = [len(x) for x in offsets_per_sample]
+    record = {"offsets": np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64),
+              "offset": np.concatenate(offsets_per_sample),
+              "time": np.arange(len(sizes), dtype=float),
+              "velocity": np.tile(np.asarray(velocity, float), (len(sizes), 1)),
+              "n_others": np.full(len(sizes), n_others),
+              "ids": np.concatenate([np.arange(s) for s in sizes]).astype(np.int64)}
+    total = record["offset"].shape[0]
+    record.update({"h": np.ones(total), "n_neigh": np.full(total, 52.0),
+                   **{kind: np.zeros((total, 3)) for kind in diagnostics.KINDS}})
+    record.update(fields or {})
+    return record
+
+
+def _uniform(rng, n_box, radius, void=0.0):
+    """Offsets within ``radius`` of the centre of a unit box holding n_box uniform points,
+    with none inside ``void``."""
+    x = rng.random((n_box, 3)) - 0.5
+    r = np.linalg.norm(x, axis=1)
+    return x[(r < radius) & (r >= void)]
+
+
+BINS = np.concatenate([[0.0], np.linspace(0.01, 0.4, 40)])  # 0.01-wide bins
+
+
+def test_a_uniform_medium_has_n_over_n0_of_one():
+    rng = np.random.default_rng(11)
+    samples = [_uniform(rng, 20000, 0.45) for _ in range(10)]
+    profile = diagnostics.density_profile(_record(samples, 20000), range(10), BINS, 1.0)
+    poisson = 1.0 / np.sqrt(profile.expected)
+    assert np.all(np.abs(profile.n_over_n0 - 1.0) <= POISSON_SIGMAS * poisson)
+
+
+@pytest.mark.parametrize("void", [0.083, 0.12, 0.2])
+def test_a_sharp_void_is_found_within_half_a_bin(void):
+    rng = np.random.default_rng(12)
+    samples = [_uniform(rng, 20000, 0.45, void) for _ in range(10)]
+    profile = diagnostics.density_profile(_record(samples, 20000), range(10), BINS, 1.0)
+    edge, holding = diagnostics.void_edge(profile)
+    assert abs(edge - void) <= 0.5 * 0.01
+    assert BINS[holding] <= edge < BINS[holding + 1]
+
+
+def test_no_void_and_a_profile_that_never_rises():
+    flat = diagnostics.DensityProfile(BINS, None, None, np.ones(len(BINS) - 1))
+    assert diagnostics.void_edge(flat) == (0.5 * BINS[1], 0)
+    empty = diagnostics.DensityProfile(BINS, None, None, np.zeros(len(BINS) - 1))
+    edge, holding = diagnostics.void_edge(empty)
+    assert np.isnan(edge) and holding == -1
+
+
+def test_the_edge_state_reads_the_bin_holding_the_edge():
+    x = np.array([[0.055, 0, 0], [0.056, 0, 0], [0.2, 0, 0]])
+    record = _record([x], 100, fields={"h": np.array([1.0, 3.0, 9.0]),
+                                       "n_neigh": np.array([50.0, 70.0, 52.0])})
+    h, n, count = diagnostics.edge_state(record, [0], BINS, 5)  # bin [0.05, 0.06)
+    assert (h, n, count) == (2.0, 60.0, 2)
+
+
+def test_forces_by_kind_split_and_project_on_the_motion():
+    """hydro = pressure + viscous exactly; only the component along the clump's motion counts;
+    only the chosen ids, over every sample they appear in."""
+    x = np.zeros((3, 3))
+    hydro = np.array([[3.0, 5.0, 0.0], [1.0, 0.0, 0.0], [100.0, 0.0, 0.0]])
+    viscous = np.array([[1.0, 0.0, 7.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    gravity = np.array([[-2.0, 0.0, 0.0], [-4.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    record = _record([x, x], 3, velocity=(2.0, 0.0, 0.0),
+                     fields={"hydro": np.vstack([hydro, hydro]),
+                             "viscous": np.vstack([viscous, viscous]),
+                             "gravity": np.vstack([gravity, gravity])})
+    f = diagnostics.forces_by_kind(record, [0, 1], ids=(0, 1))
+    assert f["n"] == 4
+    assert f["hydro"] == 2.0 and f["viscous"] == 0.0 and f["gravity"] == -3.0
+    assert f["pressure"] == 2.0
+    # particle 0 alone: pressure = hydro - viscous = 2 (a split taking hydro + viscous gives 4)
+    one = diagnostics.forces_by_kind(record, [0], ids=(0,))
+    assert one["pressure"] == 2.0 and one["viscous"] == 1.0
+    assert one["pressure"] + one["viscous"] == one["hydro"]
+    across = _record([x], 3, velocity=(0.0, 1.0, 0.0), fields={"hydro": hydro})
+    assert diagnostics.forces_by_kind(across, [0], ids=(0,))["hydro"] == 5.0
+    none = diagnostics.forces_by_kind(record, [0, 1], ids=())
+    assert none["n"] == 0 and np.isnan(none["pressure"])
+
+
+def test_the_measurement_records_what_the_engine_computed():
+    """In a small run, HotNeighbourhood holds the particles GroupNeighbourhood finds, with the
+    engine's own h, neighbour count and accelerations by kind (hydro = pressure + viscous)."""
+    rng = np.random.default_rng(3)
+    n_hot, n_clump = 1500, 40
+    position = np.vstack([rng.random((n_hot, 3)), 0.5 + 0.02 * rng.standard_normal((n_clump, 3))])
+    group = np.r_[np.zeros(n_hot), np.ones(n_clump)].astype(np.int32)
+    particles = Particles(position % 1.0, np.zeros((n_hot + n_clump, 3)),
+                          np.full(n_hot + n_clump, 1.0 / n_hot),
+                          np.r_[np.full(n_hot, 1.0), np.full(n_clump, 1e-3)], group=group)
+    times = (0.02, 0.05)  # the last at t_end: the final state
+    physics = [Hydro(h_min=0.01, split_viscosity=True),
+               Gravity(softening=0.02, method="p3m", softening_kernel="spline", G=0.01,
+                       options={"n_mesh": 16}, background_group=0),
+               ConstantVelocity(1, (1.0, 0.0, 0.0)),
+               GroupNeighbourhood(1, times, 0.3, (0.01, 0.1, 0.3)),
+               diagnostics.HotNeighbourhood(1, times, 0.3)]
+    result = run(particles, Box((1.0, 1.0, 1.0)), physics, t_end=0.05, n_steps=10,
+                 progress=False)
+    hot, neighbourhood = result.records["hot_neighbourhood"], result.records["neighbourhood"]
+    assert len(hot["time"]) == 2
+    for k in range(2):
+        s = diagnostics.sample(hot, k)
+        start, end = neighbourhood["offsets"][k], neighbourhood["offsets"][k + 1]
+        assert np.array_equal(np.sort(hot["ids"][s]), np.sort(neighbourhood["ids"][start:end]))
+    assert np.all(hot["h"] >= 0.01) and np.all(hot["n_neigh"] >= 1)
+    assert np.any(hot["viscous"] != 0.0) and np.any(hot["gravity"] != 0.0)
+    # the last sample's accelerations are the final state's
+    last = diagnostics.sample(hot, 1)
+    final = result.particles
+    order = np.argsort(final.ids)
+    index = order[np.searchsorted(final.ids[order], hot["ids"][last])]
+    assert np.allclose(hot["h"][last], final.smoothing_length[index])
+
+
+def test_the_measurement_says_what_it_lacks():
+    particles = Particles(np.random.default_rng(1).random((200, 3)), np.zeros((200, 3)),
+                          np.full(200, 0.005), np.ones(200),
+                          group=np.r_[np.zeros(195), np.ones(5)].astype(np.int32))
+    with pytest.raises(ValueError, match="viscous_acceleration.*split_viscosity"):
+        run(particles, Box((1.0, 1.0, 1.0)),
+            [Hydro(), diagnostics.HotNeighbourhood(1, (0.0,), 0.3)], t_end=0.01, n_steps=2,
+            progress=False)
+
+
+@pytest.mark.parametrize("ratio, error, expected", [
+    (1.01, 0.03, "pinned"),            # consistent with 1, 8 standard errors from 1.26
+    (1.25, 0.03, "follows the mean"),  # the converse
+    (1.13, 0.1, "undecided"),          # consistent with both
+    (0.7, 0.03, "undecided"),          # consistent with neither
+    (1.0, float("nan"), "undecided"),  # no realisation scatter: nothing to decide with
+])
+def test_the_pinning_rule(ratio, error, expected):
+    assert mechanism.pinning(ratio, error, nominal=1.26) == expected
