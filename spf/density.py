@@ -8,7 +8,9 @@ smoothing length, rho_i = sum_j m_j W(r_ij, h_i) (``"gather"``, as in most moder
 Smoothing lengths, two modes:
 - ``hydra``: once per step, from the neighbour count of the previous step (Thacker et al. 2000
   eqs 10-11): s = (N_SPH / N_neigh)^(1/3), a = 0.2 (1 + s^2) if s < 1 else 0.2 (1 + s^-3),
-  h_new = h_old (1 - a + a s); then h >= h_min.
+  h_new = h_old (1 - a + a s); then h >= h_min. An experiment may cap the factor
+  (1 - a + a s) within [1 / (1 + limit), 1 + limit] (``Hydro.h_change_limit``), and give some
+  groups another floor (``Hydro.h_min_groups``, see ``h_floor``).
 - ``exact``: per particle, 2h_i placed midway between the distances of the N_SPH-th and the
   (N_SPH+1)-th nearest particle (counting i itself), so exactly N_SPH lie inside 2h_i.
 N_neigh counts, i itself included, the particles within 2h_i (``neighbour_count = "support"``,
@@ -169,11 +171,27 @@ def velocity_divergence_curl(position, velocity, mass, density, h, offsets, inde
         divergence, curl)
 
 
-def hydra_update(h, n_neigh, n_sph, h_min):
-    """Thacker et al. 2000 eqs 10-11: one relaxation step of h towards N_neigh = N_SPH."""
+def hydra_update(h, n_neigh, n_sph, h_min, change_limit=np.inf):
+    """Thacker et al. 2000 eqs 10-11: one relaxation step of h towards N_neigh = N_SPH; the
+    factor h_new / h_old capped within [1 / (1 + change_limit), 1 + change_limit], then
+    h >= h_min (a number, or one floor per particle)."""
     s = np.cbrt(n_sph / np.maximum(n_neigh, 1.0))
     a = np.where(s < 1.0, 0.2 * (1.0 + s * s), 0.2 * (1.0 + s ** -3))
-    return np.maximum(h * (1.0 - a + a * s), h_min)
+    factor = 1.0 - a + a * s
+    if np.isfinite(change_limit):
+        factor = np.clip(factor, 1.0 / (1.0 + change_limit), 1.0 + change_limit)
+    return np.maximum(h * factor, h_min)
+
+
+def h_floor(h_min, h_min_groups, group):
+    """The floor of h: ``h_min`` itself without ``h_min_groups``, else one per particle, the
+    floor of its group where ((group tag, floor), ...) names it and h_min elsewhere."""
+    if not h_min_groups:
+        return h_min
+    floor = np.full(len(group), float(h_min))
+    for tag, value in h_min_groups:
+        floor[group == tag] = float(value)
+    return floor
 
 
 def exact_smoothing_lengths(position, n_sph, box, h_min=0.0, queries=None):

@@ -44,11 +44,12 @@ def subset_forces(term, state, velocity, internal_energy, active):
     per_particle = state.per_particle
     n = p.n
     h = p.smoothing_length
+    floor = term.h_floor if np.ndim(term.h_floor) == 0 else term.h_floor[active]
     if spec.smoothing == "hydra":
         h[active] = hydra_update(h[active], per_particle["n_neigh"][active], spec.n_sph,
-                                 spec.h_min)
+                                 floor, spec.h_change_limit)
     else:
-        h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, spec.h_min,
+        h[active] = exact_smoothing_lengths(p.position, spec.n_sph, state.box, floor,
                                             queries=active)
     sub_offsets, sub_index = term.neighbours(state, active)
     lengths = kernel_lengths(state.box)

@@ -48,6 +48,13 @@ class Hydro:
     equations: ``hydra`` (the pair kernel W_ij in the pressure terms, Thacker et al. 2000: no
         grad-h terms) or ``grad_h`` (each particle's own kernel with its grad-h factor, the
         form of modern codes such as SWIFT's minimal SPH; spf.hydro).
+
+    Experiments on how h responds (off by default; spf.density):
+    h_min_groups: ((group tag, floor), ...): these groups' particles take this floor instead of
+        h_min (a medium's floor changed while a clump in it keeps h_min).
+    h_change_limit: the largest fractional change of h in one hydra update, h_new / h_old kept
+        within [1 / (1 + limit), 1 + limit] before the floor; inf (the default) leaves Thacker
+        et al.'s relaxation as it is. ``smoothing = "hydra"`` only.
     """
 
     symmetrisation: str = "arithmetic"
@@ -70,6 +77,8 @@ class Hydro:
     viscosity_density: str = "arithmetic"
     tc92_group: int = -1
     equations: str = "hydra"
+    h_min_groups: tuple = ()
+    h_change_limit: float = float("inf")
 
     def __post_init__(self):
         symmetrisation_id(self.symmetrisation)
@@ -97,6 +106,18 @@ class Hydro:
             raise ValueError(f"unknown smoothing {self.smoothing!r}; valid: hydra, exact")
         if not (int(self.n_sph) == self.n_sph and self.n_sph >= 2):
             raise ValueError(f"n_sph must be an integer >= 2, got {self.n_sph!r}")
+        for entry in self.h_min_groups:
+            if (len(entry) != 2 or isinstance(entry[0], bool)
+                    or not isinstance(entry[0], (int, np.integer)) or entry[0] < 0
+                    or not float(entry[1]) >= 0.0):
+                raise ValueError("Hydro.h_min_groups must hold (group tag >= 0, floor >= 0) "
+                                 f"pairs, got {entry!r}")
+        if not self.h_change_limit > 0.0:
+            raise ValueError(f"Hydro.h_change_limit must be > 0 (inf: no limit), got "
+                             f"{self.h_change_limit!r}")
+        if np.isfinite(self.h_change_limit) and self.smoothing != "hydra":
+            raise ValueError(f"Hydro.h_change_limit = {self.h_change_limit!r} limits the hydra "
+                             f"update of h; smoothing {self.smoothing!r} has none")
         for name in ("h_min", "alpha", "beta", "eta2"):
             if not getattr(self, name) >= 0.0:
                 raise ValueError(f"Hydro.{name} must be >= 0, got {getattr(self, name)!r}")

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import physics
 from .centres import GroupCoreMeasurement
-from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, hydra_update,
+from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, h_floor, hydra_update,
                       velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .hydro_active import start_divergence, subset_forces
@@ -57,11 +57,13 @@ class HydroTerm:
             raise ValueError("the hydro term needs gas particles (particle_type 0); every "
                              f"one of the {particles.n} particles is collisionless")
         gas = self.gas
+        # the floor of h: h_min, or one per particle (spf.density.h_floor) over all particles
+        self.h_floor = h_floor(spec.h_min, spec.h_min_groups, particles.group)
         h = gas.take(particles.smoothing_length)
         if spec.smoothing == "exact" or np.any(h <= 0.0):
             # Start from the exact count solution whenever h is not given.
             gas.put(particles.smoothing_length, exact_smoothing_lengths(
-                gas.take(particles.position), spec.n_sph, state.box, spec.h_min))
+                gas.take(particles.position), spec.n_sph, state.box, self.gas_floor()))
             state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         elif "n_neigh" not in state.per_particle:
             state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
@@ -141,6 +143,10 @@ class HydroTerm:
         self.builds += 1
         return offsets, index
 
+    def gas_floor(self):
+        """The floor of h of the gas particles, in their order (a number when it is one)."""
+        return self.h_floor if np.ndim(self.h_floor) == 0 else self.gas.take(self.h_floor)
+
     def add_forces(self, state, velocity, internal_energy):
         if state.active is not None:  # individual time steps: the active particles only
             subset_forces(self, state, velocity, internal_energy, state.active)
@@ -153,10 +159,10 @@ class HydroTerm:
             if spec.smoothing == "hydra":
                 gas.put(p.smoothing_length, hydra_update(
                     gas.take(p.smoothing_length), gas.take(state.per_particle["n_neigh"]),
-                    spec.n_sph, spec.h_min))
+                    spec.n_sph, self.gas_floor(), spec.h_change_limit))
             else:
                 gas.put(p.smoothing_length, exact_smoothing_lengths(position, spec.n_sph,
-                                                                    state.box, spec.h_min))
+                                                                    state.box, self.gas_floor()))
         self.first = False
         h = gas.take(p.smoothing_length)
         offsets, index = self._pair_list(state, position, h)

@@ -52,9 +52,9 @@ def test_a_sharp_void_is_found_within_half_a_bin(void):
     rng = np.random.default_rng(12)
     samples = [_uniform(rng, 20000, 0.45, void) for _ in range(10)]
     profile = diagnostics.density_profile(_record(samples, 20000), range(10), BINS, 1.0)
-    edge, holding = diagnostics.void_edge(profile)
+    edge, first = diagnostics.void_edge(profile)
     assert abs(edge - void) <= 0.5 * 0.01
-    assert BINS[holding] <= edge < BINS[holding + 1]
+    assert BINS[first - 1] <= edge < BINS[first + 1] and profile.n_over_n0[first] >= 0.5
 
 
 def test_no_void_and_a_profile_that_never_rises():
@@ -65,12 +65,12 @@ def test_no_void_and_a_profile_that_never_rises():
     assert np.isnan(edge) and holding == -1
 
 
-def test_the_edge_state_reads_the_bin_holding_the_edge():
-    x = np.array([[0.055, 0, 0], [0.056, 0, 0], [0.2, 0, 0]])
-    record = _record([x], 100, fields={"h": np.array([1.0, 3.0, 9.0]),
-                                       "n_neigh": np.array([50.0, 70.0, 52.0])})
-    h, n, count = diagnostics.edge_state(record, [0], BINS, 5)  # bin [0.05, 0.06)
-    assert (h, n, count) == (2.0, 60.0, 2)
+def test_the_edge_state_reads_the_two_bins_about_the_edge():
+    x = np.array([[0.045, 0, 0], [0.056, 0, 0], [0.066, 0, 0], [0.2, 0, 0]])
+    record = _record([x], 100, fields={"h": np.array([1.0, 3.0, 7.0, 9.0]),
+                                       "n_neigh": np.array([50.0, 70.0, 80.0, 52.0])})
+    h, n, count = diagnostics.edge_state(record, [0], BINS, 6)  # bins [0.05, 0.06), [0.06, 0.07)
+    assert (h, n, count) == (5.0, 75.0, 2)
 
 
 def test_forces_by_kind_split_and_project_on_the_motion():
@@ -152,3 +152,34 @@ def test_the_measurement_says_what_it_lacks():
 ])
 def test_the_pinning_rule(ratio, error, expected):
     assert mechanism.pinning(ratio, error, nominal=1.26) == expected
+
+
+def _found(**settings):
+    """measure()'s dict for hand-set settings: {label: {quantity: (value, error)}}."""
+    out = {}
+    for label, values in settings.items():
+        out[label] = {"K/H": values.get("K/H", (1.35, 0.05)), "S": values.get("S", (1.0, 0.02)),
+                      "edge arithmetic": values.get("edge", (60.0, 1.0)),
+                      "pinning": "pinned"}
+    return out
+
+
+def test_the_floor_rule():
+    floor = mechanism.FLOOR_SETTING
+    sets_edge = _found(defaults={}, **{floor: {"edge": (30.0, 1.0)}})
+    assert mechanism.floor_rule(sets_edge)[:2] == ("the floor sets the edge",
+                                                   "lowering the floor does not restore the "
+                                                   "spread")
+    unmoved = _found(defaults={}, **{floor: {"edge": (61.0, 1.0), "K/H": (2.3, 0.2)}})
+    assert mechanism.floor_rule(unmoved)[:2] == ("the floor does not set the edge",
+                                                 "lowering the floor restores the spread")
+    between = _found(defaults={}, **{floor: {"edge": (45.0, 1.0)}})
+    assert mechanism.floor_rule(between)[0] == "undecided"
+    assert mechanism.floor_rule(_found(defaults={})) is None
+
+
+def test_the_lag_rule():
+    lag = mechanism.LAG_SETTING
+    assert mechanism.lag_rule(_found(defaults={}, **{lag: {"S": (1.2, 0.03)}})) == "supported"
+    assert mechanism.lag_rule(_found(defaults={}, **{lag: {}})) == "not supported"
+    assert mechanism.lag_rule(_found(**{lag: {}})) is None

@@ -155,14 +155,19 @@ def test_the_experiments_are_info_claims_on_the_first_page():
 
 
 def test_the_experiment_cases_are_the_models_the_experiments_read():
-    """Every case of cases.experiment_cases is a model h_response or set6_readings reads: set 5
-    at each h-response setting in all four means, and both clumps at each reading but the
-    judged one, three realisations each."""
+    """Every case of cases.experiment_cases is a model h_response, mechanism or set6_readings
+    reads: set 5 at each h-response and mechanism setting in all four means, and both clumps at
+    each reading but the judged one, three realisations each."""
+    from comparisons.drag import mechanism
+
     experiments = cases.experiment_cases()
     seeds = len(cases.setup.REALISATION_SEEDS)
     h_cases = [o for o in experiments.values() if "courant" in o or "smoothing" in o]
     assert len(h_cases) == len(cases.H_RESPONSE_SETTINGS) * len(h_response.MEANS) * seeds
-    readings = [o for o in experiments.values() if o not in h_cases]
+    m_cases = [o for o in experiments.values()
+               if "medium_h_floor" in o or "h_change_limit" in o]
+    assert len(m_cases) == len(cases.MECHANISM_SETTINGS) * len(mechanism.MEANS) * seeds
+    readings = [o for o in experiments.values() if o not in h_cases and o not in m_cases]
     assert len(readings) == (len(cases.SET6_READINGS) - 1) * 2 * seeds
     assert {(o["temperature_k"], o["symmetrisation"]) for o in readings} == {
         (t, s) for _, t, s in cases.SET6_READINGS}

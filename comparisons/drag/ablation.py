@@ -17,6 +17,7 @@ from . import cases
 from . import fixed_rows
 from . import decelerating_rows
 from . import h_response
+from . import mechanism
 from . import set6_readings
 from . import runs
 from . import stats
@@ -127,8 +128,10 @@ DECELERATING_CLAIMS = (
 )
 
 # Experiments across several settings, whose rows a scene's tier adds to the claims' (by the
-# claims it judges): set 5's h-response and set 6 under each reading (issue 24 items 2, 5).
-EXPERIMENTS = {FIXED_CLAIMS: (h_response.rows, set6_readings.rows), DECELERATING_CLAIMS: ()}
+# claims it judges): set 5's h-response, the mechanism's diagnostics and rules, and set 6 under
+# each reading (issue 24 items 1, 2, 5).
+EXPERIMENTS = {FIXED_CLAIMS: (h_response.rows, mechanism.rows, set6_readings.rows),
+               DECELERATING_CLAIMS: ()}
 
 
 def claiming(all_runs, params_class=None):

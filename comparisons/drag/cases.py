@@ -31,13 +31,15 @@ SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spl
 # Issue 24 item 3's further axes, one value each (axes the run code need not know: a run off
 # their defaults is not one of the paper's models for drag_decelerating's per-run Table info
 # rows, and the tier rows judge it): Monaghan's viscosity halved one parameter at a
-# time (hydra's form at v4.0 is uncertain), and the paper's 72 kpc read as the spline's extent
+# time (hydra's form at v4.0 is uncertain), eta^2 a decade either side of Monaghan's 0.01 (it
+# softens mu_ij where r_ij << h_ij, as at the clump's surface), the Balsara switch on (it damps
+# the viscosity in shear), and the paper's 72 kpc read as the spline's extent
 # (Plummer-equivalent 72 / 2.8 kpc) rather than as the Plummer-equivalent length; and the
 # time step doubled (courant x2: set 5's h-response experiment ran it on set 5 alone; halving it
-# would cost twice the runs' time, doubling it half). The viscosity's eta^2, c_bar and
-# per-particle form and the energy equation are not run-code parameters of the drag scenes yet
-# (adding one changes the code hash of every stored drag run).
-FURTHER_AXES = {"alpha": (1.0, 0.5), "beta": (2.0, 1.0),
+# would cost twice the runs' time, doubling it half). The viscosity's c_bar is not an option
+# ((c_i + c_j)/2, docs/design.md), nor is its per-particle form or the energy equation.
+FURTHER_AXES = {"alpha": (1.0, 0.5), "beta": (2.0, 1.0), "eta2": (Hydro.eta2, 0.001, 0.1),
+                "balsara": (False, True),
                 "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC),
                 "courant": (Hydro.courant, 2.0 * Hydro.courant)}
 
@@ -153,8 +155,8 @@ def fixed_full_cases(params_class):
 
 def experiment_cases():
     """Issue 24's experiments on the paper's mechanism, run in the full tier: the h-response
-    (24 runs) and set 6 under each reading (28)."""
-    return {**h_response_cases(), **set6_reading_cases()}
+    (24 runs), the floor and the lag (24) and set 6 under each reading (28)."""
+    return {**h_response_cases(), **mechanism_cases(), **set6_reading_cases()}
 
 
 def decelerating_full_cases(params_class):
@@ -272,23 +274,23 @@ def decelerating_tiers(params_class):
             "ablation": ablation_cases(DECELERATING_CLAIM_MODELS, params_class)}
 
 
-# The drag mechanism's settings (scene drag_mechanism, docs/mechanism_plan.md): the defaults,
-# the h-response settings, and the engine options the ablation had not tried, one at a time:
-# eta^2 a decade either side of Monaghan's 0.01 (it softens mu_ij where r_ij << h_ij, as at the
-# clump's surface) and the Balsara switch on (it damps the viscosity in shear). The grad-h
-# equations are left out: each particle's own kernel has no pair mean of h, so the four means
-# would differ only in the viscosity, and the spread would not be the paper's.
-MECHANISM_SETTINGS = ({}, *H_RESPONSE_SETTINGS, {"eta2": 0.001}, {"eta2": 0.1},
-                      {"balsara": True})
+# The two tests of the pinning lead fixed in docs/mechanism_plan.md, beside the h-response
+# settings: the medium's h floor halved (the clump keeps h_min), and hydra's h update held to a
+# 1 % change per step (a lag: the clump approaches ~2.5 kpc per step at Mach 1, so a hot particle
+# holding the clump at its kernel's rim, 2h = r, must shrink h by ~1.25 kpc per step, 2.5 % of
+# an h of 50 kpc; hydra's own relaxation allows ~7 % at twice N_SPH).
+MECHANISM_FLOOR, MECHANISM_H_CHANGE_LIMIT = 0.5, 0.01
+MECHANISM_SETTINGS = ({"medium_h_floor": MECHANISM_FLOOR},
+                      {"h_change_limit": MECHANISM_H_CHANGE_LIMIT})
 
 
-def mechanism_tiers(params_class):
-    """drag_mechanism's cases: set 5 (Mach 1, PRIMARY_T) in every mean at every
-    MECHANISM_SETTINGS, three realisations (no quick case: the tests run the measurement)."""
+def mechanism_cases():
+    """Set 5 (Mach 1, PRIMARY_T) in every mean at each MECHANISM_SETTINGS, three realisations;
+    its defaults are the full tier's set 5."""
     out = {}
     for setting in MECHANISM_SETTINGS:
         for name in SYMMETRISATIONS:
-            out.update(realised(f"{setting_label(setting)} | set5 {name}", {
+            out.update(realised(f"mechanism {setting_label(setting)} | set5 {name}", {
                 "symmetrisation": name, "temperature_k": PRIMARY_T,
                 "velocity_kms": velocity(1.0, PRIMARY_T), **setting}))
-    return {"quick": {}, "full": merged(out, params_class)}
+    return out

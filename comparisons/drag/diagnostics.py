@@ -8,14 +8,13 @@ before any judged run): what the hot gas around the clump does, sample by sample
 - ``void_edge``: the radius where the stacked number density of hot particles about the clump's
   centre, over the mean density n0, first reaches EDGE_LEVEL, interpolated linearly between the
   centres of the bins.
-- ``edge_state``: the median h and neighbour count of the hot particles in the bin holding the
-  edge, over the same samples.
+- ``edge_state``: the median h and neighbour count of the hot particles in the two bins the
+  edge lies between, over the same samples.
 - ``forces_by_kind``: the acceleration by kind, averaged over every remora and every sample of
   the remora window, projected on the clump's direction of motion (positive: along it, a pull
   that keeps the remora with the clump).
 
-Only the scene drag_mechanism imports this module, so the stored runs of drag_fixed and
-drag_decelerating keep their code hash (comparisons.harness.provenance).
+Every drag scene records it (``hot_neighbourhood``) and reports ``rows`` of ``measure``.
 """
 
 from dataclasses import dataclass
@@ -24,9 +23,15 @@ import numpy as np
 
 from spf import terms as spf_terms
 
+from ..common import checks
+from . import analysis
+from . import run_checks
+from . import setup
+
 EDGE_LEVEL = 0.5  # n/n0 at the void's edge: half the mean density, the midpoint between the
 # empty void (0) and the undisturbed medium (1); docs/mechanism_plan.md fixed it before the runs
 KINDS = ("hydro", "viscous", "gravity")  # as recorded; "pressure" = hydro - viscous
+MEANS = ("kernel", "arithmetic", "geometric", "harmonic")  # each one's nominal 2 h_ij
 ACCELERATION_KEYS = {"hydro": "hydro_acceleration", "viscous": "viscous_acceleration",
                      "gravity": "gravity_acceleration"}
 
@@ -145,8 +150,8 @@ def density_profile(record, samples, bins, box_volume):
 
 
 def void_edge(profile, level=EDGE_LEVEL):
-    """(the radius where n/n0 first reaches ``level``, the index of the bin holding it), linear
-    between bin centres; (nan, -1) when it never does. A profile already at ``level`` in its
+    """(the radius where n/n0 first reaches ``level``, linear between bin centres; j, the first
+    bin at or above it); (nan, -1) when it never does. A profile already at ``level`` in its
     first bin has no void: its edge is that bin's centre."""
     centres = 0.5 * (profile.bins[1:] + profile.bins[:-1])
     ratio = profile.n_over_n0
@@ -157,16 +162,16 @@ def void_edge(profile, level=EDGE_LEVEL):
     if j == 0:
         return float(centres[0]), 0
     r0, r1, y0, y1 = centres[j - 1], centres[j], ratio[j - 1], ratio[j]
-    radius = r0 + (level - y0) / (y1 - y0) * (r1 - r0)
-    holding = j - 1 if radius < profile.bins[j] else j
-    return float(radius), holding
+    return float(r0 + (level - y0) / (y1 - y0) * (r1 - r0)), j
 
 
-def edge_state(record, samples, bins, holding):
-    """(median h, median neighbour count, particles) of the hot particles whose distance from the
-    centre falls in bin ``holding`` of ``bins``, over the samples; nans when none does."""
+def edge_state(record, samples, bins, j):
+    """(median h, median neighbour count, particle-samples) of the hot particles at the edge:
+    in bins j - 1 and j of ``bins``, the two the edge was interpolated between (void_edge's j),
+    over the samples; nans when none is there. (Bin j - 1 alone, the one the edge falls in half
+    the time, can be empty at a sharp edge.)"""
     h, n = [], []
-    lo, hi = bins[holding], bins[holding + 1]
+    lo, hi = bins[max(j - 1, 0)], bins[j + 1]
     for k in samples:
         s = sample(record, k)
         r = np.linalg.norm(record["offset"][s], axis=1)
@@ -214,3 +219,71 @@ def radial_medians(record, samples, bins, key):
     which = np.digitize(r, bins) - 1
     return np.array([np.median(values[which == j]) if np.any(which == j) else np.nan
                      for j in range(len(bins) - 1)])
+
+
+def hot_neighbourhood(p):
+    """The hot particles around the clump at the neighbourhood record's times and radius
+    (the Hydro term must split the viscosity: setup.hydro(p, split_viscosity=True))."""
+    spec = setup.neighbourhood(p)
+    return HotNeighbourhood(setup.CLUMP, spec.times, spec.radius)
+
+
+def edge_bins():
+    """Radial bins about the clump centre: the neighbourhood record's (4 kpc), from the centre."""
+    return np.concatenate([[0.0], np.asarray(setup.CORRELATION_BINS_KPC) * setup.KPC])
+
+
+def steady_samples(record, p):
+    """Indices of the samples after the start-up transient (``p.transient_fraction``)."""
+    return np.flatnonzero(record["time"] >= p.transient_fraction * p.t_end)
+
+
+def measure(result, p, h_clump, h_hot):
+    """The diagnostics of one run (dict; lengths in Mpc) from its hot_neighbourhood record, the
+    measured h of the clump and of the unperturbed medium, and the run's remoras."""
+    record = result.records["hot_neighbourhood"]
+    samples = steady_samples(record, p)
+    bins = edge_bins()
+    profile = density_profile(record, samples, bins, p.box_mpc ** 3)
+    edge, first = void_edge(profile)
+    h_edge, n_edge, at_edge = (edge_state(record, samples, bins, first)
+                               if first >= 0 else (float("nan"), float("nan"), 0))
+    nominal = {name: 2.0 * analysis.pair_length(h_hot, h_clump, name) for name in MEANS}
+    _, count = run_checks.remora_measurement(result, p, h_clump, h_hot, p.transient_fraction)
+    window = range(count.window.first, count.window.last + 1) if count is not None else ()
+    forces = forces_by_kind(record, window, count.ids if count is not None else ())
+    return {"edge_mpc": edge, "nominal_2hij_mpc": nominal, "h_edge_mpc": h_edge,
+            "n_neigh_edge": n_edge, "particles_at_edge": at_edge, "forces": forces,
+            "remoras": len(count.ids) if count is not None else 0, "h_hot_mpc": h_hot}
+
+
+def rows(d, p):
+    """The info rows of ``measure``'s dict."""
+    kpc = setup.KPC
+    edge, h_hot = d["edge_mpc"], d["h_hot_mpc"]
+    out = [
+        checks.info("void edge", edge / kpc, "kpc",
+                    "stacked n/n0 of hot particles about the clump centre after the transient, "
+                    f"first reaching {EDGE_LEVEL:g} (docs/mechanism_plan.md)"),
+        checks.info("void edge / 2 h_hot", edge / (2.0 * h_hot), "",
+                    "h_hot: the unperturbed medium's (median > 0.5 Mpc from the clump)"),
+        *(checks.info(f"void edge / 2 h_ij ({name})", edge / d["nominal_2hij_mpc"][name], "",
+                      f"nominal {name} h_ij of the unperturbed h_hot and h_clump "
+                      f"(2 h_ij = {d['nominal_2hij_mpc'][name] / kpc:.1f} kpc)")
+          for name in MEANS),
+        checks.info("hot h at the void edge", d["h_edge_mpc"] / kpc, "kpc",
+                    f"median over the {d['particles_at_edge']} particle-samples in the two "
+                    "bins about the edge"),
+        checks.info("hot h at the void edge / h_hot", d["h_edge_mpc"] / h_hot, "",
+                    f"the medium's floor / h_hot = "
+                    f"{setup.medium_h_floor(p) / h_hot:.3g}"),
+        checks.info("hot neighbour count at the void edge", d["n_neigh_edge"], "particles",
+                    f"median in the same bin; N_SPH = {p.n_sph}"),
+    ]
+    forces = d["forces"]
+    for kind in ("pressure", "viscous", "gravity"):
+        out.append(checks.info(
+            f"remora force along the motion: {kind}", forces[kind], "(km/s)^2/Mpc",
+            f"mean over all {d['remoras']} remoras x the window's samples "
+            f"({forces['n']} particle-samples); > 0 pulls along with the clump"))
+    return out

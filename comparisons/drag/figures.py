@@ -100,15 +100,52 @@ def drag_figure(result, p, specs, out_dir, name="drag_run.png", bottom=None):
         _grazer_panels(axes[1], track, motion, p)
     else:
         remora_panel(axes[1, 0], result, p, h_clump, h_hot)
-        for ax in axes[1, 1:]:
-            ax.text(0.5, 0.5, "no tracked particles in this run (figs 7-9: track_grazers)",
-                    ha="center", transform=ax.transAxes)
-            ax.set_axis_off()
+        if "hot_neighbourhood" in result.records:
+            hot_gas_panels(axes[1, 1:], result, p, h_clump, h_hot)
+        else:
+            for ax in axes[1, 1:]:
+                ax.text(0.5, 0.5, "no tracked particles in this run (figs 7-9: track_grazers)",
+                        ha="center", transform=ax.transAxes)
+                ax.set_axis_off()
     stamp_figure(fig, result, specs)
     path = Path(out_dir) / name
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
+
+
+def hot_gas_panels(axes, result, p, h_clump, h_hot):
+    """The hot gas about the clump after the transient (comparisons.drag.diagnostics): n/n0
+    with the void edge and each mean's nominal 2 h_ij; the median h / h_hot with the medium's
+    floor and the median neighbour count / N_SPH."""
+    from . import diagnostics
+
+    d = diagnostics.measure(result, p, h_clump, h_hot)
+    record = result.records["hot_neighbourhood"]
+    samples = diagnostics.steady_samples(record, p)
+    bins = diagnostics.edge_bins()
+    r_kpc = 0.5 * (bins[1:] + bins[:-1]) / setup.KPC
+    profile = diagnostics.density_profile(record, samples, bins, p.box_mpc ** 3)
+    h = diagnostics.radial_medians(record, samples, bins, "h") / h_hot
+    n = diagnostics.radial_medians(record, samples, bins, "n_neigh") / p.n_sph
+    ax = axes[0]
+    ax.plot(r_kpc, profile.n_over_n0, "k-", lw=1.2)
+    ax.axhline(diagnostics.EDGE_LEVEL, color="0.5", ls=":", lw=0.8)
+    ax.set(ylabel="n / n0 of hot particles", title="(a) the hot gas's void, stacked after the "
+           "transient")
+    ax = axes[1]
+    ax.plot(r_kpc, h, "k-", lw=1.2, label="median h / h_hot")
+    ax.plot(r_kpc, n, "C1-", lw=1.0, label="median N_neigh / N_SPH")
+    ax.axhline(setup.medium_h_floor(p) / h_hot, color="0.5", ls=":", lw=0.8,
+               label="the medium's h floor / h_hot")
+    ax.set(ylabel="ratio", title="(b) hot h and neighbour count against distance")
+    for ax in axes:
+        ax.axvline(d["edge_mpc"] / setup.KPC, color="C3", lw=1.0, label="void edge")
+        for k, name in enumerate(diagnostics.MEANS):
+            ax.axvline(d["nominal_2hij_mpc"][name] / setup.KPC, color=f"C{k + 4}", ls="--",
+                       lw=0.8, label=f"2 h_ij {name} (nominal)")
+        ax.set(xlabel="r from the clump centre [kpc]", xlim=(0, 300))
+        ax.legend(fontsize=7)
 
 
 def _remora_count(result, p, h_clump, h_hot):

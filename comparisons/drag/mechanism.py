@@ -1,13 +1,28 @@
-"""The drag mechanism across drag_mechanism's runs (issue 24; report code: it reads stored rows
-only): per setting, set 5's spread (K/H, S), the void edge in each mean against its nominal
-2 h_ij, the hot h and neighbour count there, the remoras' forces by kind, and the pinning rule.
+"""The drag mechanism across set 5's runs in drag_fixed (issue 24; report code: it reads stored
+rows only): per setting (the defaults, the h-response settings, the medium's floor halved, h's
+change limited per step), set 5's spread (K/H, S), the void edge in each mean against its
+nominal 2 h_ij, the hot h and neighbour count there, the remoras' forces by kind, and the rules.
 
 The pinning rule (docs/mechanism_plan.md, fixed before the runs): at each setting the ratio
 E = edge(arithmetic) / edge(harmonic) over the realisations is compared with 1 (the edge does not
 follow the mean of h: pinned) and with the nominal ratio N of their 2 h_ij (the edge follows the
 mean), each at PINNING_SIGNIFICANCE standard errors. "pinned" when E is consistent with 1 and not
-with N, "follows the mean" for the converse, "undecided" otherwise. The rows are info rows: the
-verdict is a finding about the paper's mechanism and judges no engine.
+with N, "follows the mean" for the converse, "undecided" otherwise.
+
+The floor rule (the same file, fixed before the runs), at the medium's floor halved: (1) the
+arithmetic void edge over the defaults' is tested against the floor's factor ("the floor sets
+the edge") and
+against 1 ("it does not"), at PINNING_SIGNIFICANCE standard errors; (2) a rise of K/H or of S
+above the defaults' by more than PINNING_SIGNIFICANCE standard errors of the difference means
+"lowering the floor restores the spread".
+
+The lag rule (fixed with the setting, before its runs), at hydra's h change held to
+h_change_limit per step: the lead predicts that a lagging h separates the edges and restores the
+spread; "supported" when K/H or S rises above the defaults' by more than PINNING_SIGNIFICANCE
+standard errors of the difference, "not supported" otherwise, the pinning verdict beside it.
+
+The rows are info rows: the verdicts are findings about the paper's mechanism and judge no
+engine.
 """
 
 import numpy as np
@@ -51,12 +66,66 @@ def pinning(ratio, error, nominal, significance=PINNING_SIGNIFICANCE):
     return "undecided"
 
 
+FLOOR_SETTING = cases.setting_label({"medium_h_floor": cases.MECHANISM_FLOOR})
+LAG_SETTING = cases.setting_label({"h_change_limit": cases.MECHANISM_H_CHANGE_LIMIT})
+
+
+def _consistent(value, error, target, significance=PINNING_SIGNIFICANCE):
+    return bool(np.isfinite(value) and np.isfinite(error) and error > 0
+                and abs(value - target) <= significance * error)
+
+
+def rise(found, quantity, label):
+    """(setting - defaults) / the standard error of the difference; nan when either is missing."""
+    if label not in found or "defaults" not in found:
+        return float("nan")
+    (a, a_error), (b, b_error) = found[label][quantity], found["defaults"][quantity]
+    return stats.significance(a, a_error, b, b_error)
+
+
+def spread_restored(found, label):
+    """True, False, or None (a setting or the defaults missing): K/H or S rose by more than
+    PINNING_SIGNIFICANCE standard errors of the difference."""
+    sigmas = [rise(found, q, label) for q in ("K/H", "S")]
+    if not all(np.isfinite(sigmas)):
+        return None
+    return max(sigmas) > PINNING_SIGNIFICANCE
+
+
+def floor_rule(found):
+    """(the edge's verdict, the spread's verdict, edge ratio, its error) at FLOOR_SETTING, or
+    None when it or the defaults did not run."""
+    if FLOOR_SETTING not in found or "defaults" not in found:
+        return None
+    ratio, error = _ratio(found[FLOOR_SETTING]["edge arithmetic"],
+                          found["defaults"]["edge arithmetic"])
+    half = _consistent(ratio, error, cases.MECHANISM_FLOOR)
+    one = _consistent(ratio, error, 1.0)
+    edge = ("the floor sets the edge" if half and not one else
+            "the floor does not set the edge" if one and not half else "undecided")
+    restored = spread_restored(found, FLOOR_SETTING)
+    spread = ("lowering the floor restores the spread" if restored else
+              "lowering the floor does not restore the spread")
+    return edge, spread, ratio, error
+
+
+def lag_rule(found):
+    """"supported", "not supported", or None when the lag setting or the defaults did not run."""
+    restored = spread_restored(found, LAG_SETTING)
+    if restored is None:
+        return None
+    return "supported" if restored else "not supported"
+
+
+SETTINGS = ({}, *cases.H_RESPONSE_SETTINGS, *cases.MECHANISM_SETTINGS)
+
+
 def setting_models(models, params_class):
-    """{setting label: {mean: model}} of set 5 at each cases.MECHANISM_SETTINGS that ran."""
-    keys = sorted({k for setting in cases.MECHANISM_SETTINGS for k in setting})
+    """{setting label: {mean: model}} of set 5 at each SETTINGS that ran."""
+    keys = sorted({k for setting in SETTINGS for k in setting})
     default = params_class()
     out = {}
-    for setting in cases.MECHANISM_SETTINGS:
+    for setting in SETTINGS:
         label = cases.setting_label(setting)
         wanted = {k: setting.get(k, getattr(default, k)) for k in keys}
         for m in models:
@@ -70,10 +139,12 @@ def setting_models(models, params_class):
 
 
 def measure(models, params_class):
-    """{setting: {quantity: (value, error)}} for the settings that ran in every mean."""
+    """{setting: {quantity: (value, error)}} for the settings that ran in every mean with the
+    diagnostics recorded (a run made before them has no void edge row)."""
     out = {}
     for label, by_mean in setting_models(models, params_class).items():
-        if set(MEANS) - set(by_mean):
+        if set(MEANS) - set(by_mean) or not all(
+                np.isfinite(by_mean[name].values("void edge")).any() for name in MEANS):
             continue
         drags = {name: _mean_and_error(by_mean[name].values("drag")) for name in MEANS}
         radii = {name: _mean_and_error(by_mean[name].values("R_eff")) for name in MEANS}
@@ -122,6 +193,26 @@ def rows(models, params_class):
             f"{f['pinning']}: pinned 1, following the mean {f['E nominal'][0]:.3g}, each at "
             f"{PINNING_SIGNIFICANCE:g} standard errors (rule fixed before the runs, "
             "docs/mechanism_plan.md)", f["E"][1]))
+    found = measure(models, params_class)
+    floor = floor_rule(found)
+    if floor is not None:
+        edge, spread, ratio, error = floor
+        out.append(checks.info(
+            f"{PREFIX}: the floor rule (arithmetic void edge, floor halved / defaults)", ratio,
+            "", f"{edge}; {spread} (K/H {rise(found, 'K/H', FLOOR_SETTING):+.2f}, S "
+            f"{rise(found, 'S', FLOOR_SETTING):+.2f} standard errors); rule fixed before the "
+            "runs, docs/mechanism_plan.md", error))
+    lag = lag_rule(found)
+    if lag is not None:
+        sigmas = {q: rise(found, q, LAG_SETTING) for q in ("K/H", "S")}
+        out.append(checks.info(
+            f"{PREFIX}: the lag rule (rise with h's change held to "
+            f"{cases.MECHANISM_H_CHANGE_LIMIT:.0%} per step, larger of K/H "
+            f"and S, in standard errors; > {PINNING_SIGNIFICANCE:g}: supported)",
+            max(sigmas.values()), "standard errors",
+            f"{lag}: K/H {sigmas['K/H']:+.2f}, S {sigmas['S']:+.2f}; pinning there: "
+            f"{found[LAG_SETTING]['pinning']} (rule fixed before the runs, "
+            "comparisons.drag.mechanism)"))
     return out
 
 
@@ -156,11 +247,3 @@ def markdown(found):
         lines.append(f"| {title} | " + " | ".join(
             c if isinstance(c, str) else _cell(*c) for c in cells) + " |")
     return "\n".join(lines) + "\n"
-
-
-def significance_of(found, quantity, label):
-    """(setting - defaults) / standard error of the difference, for one quantity."""
-    if label not in found or "defaults" not in found:
-        return float("nan")
-    (a, a_error), (b, b_error) = found[label][quantity], found["defaults"][quantity]
-    return stats.significance(a, a_error, b, b_error)

@@ -13,8 +13,10 @@ from . import ablation
 from . import cases
 from . import cross_code
 from . import decelerating_rows
+from . import diagnostics
 from . import fixed_rows
 from . import h_response
+from . import mechanism
 from . import remora_sensitivity
 from . import runs
 from . import set6_readings
@@ -183,6 +185,7 @@ def fixed_discussion(summaries, rows):
     parts.append(_run_length(rows))
     parts.append(_ablation_conclusions(rows, ablation.FIXED_CLAIMS))
     parts.append(_h_response(summaries))
+    parts.append(_mechanism(summaries))
     parts.append(_set6_readings(tier))
     return _paragraphs(parts)
 
@@ -216,6 +219,39 @@ def _set6_readings(tier):
             + ". In spf the compact clump drags more than the extended one under "
             + (", ".join(above) if above else "no reading") + ".")
     return text + "\n\n" + "\n".join(lines)
+
+
+def _mechanism(summaries):
+    """The mechanism's diagnostics per setting of set 5, its rules' verdicts and its table
+    (comparisons.drag.mechanism)."""
+    from ..scenes import drag_fixed
+
+    found = mechanism.measure(ablation.claiming_models(summaries, drag_fixed.Params),
+                              drag_fixed.Params)
+    if not found:
+        return ""
+    lines = []
+    for label, f in found.items():
+        edges = ", ".join(f"{m} {_g(f[f'edge {m}'][0])}" for m in mechanism.MEANS)
+        nominal = ", ".join(_g(f[f"nominal {m}"][0]) for m in mechanism.MEANS)
+        lines.append(f"- {label}: void edges {edges} kpc against nominal 2 h_ij {nominal} kpc; "
+                     f"E = {_g(f['E'][0])} ± {_g(f['E'][1])} (pinned 1, following the mean "
+                     f"{_g(f['E nominal'][0])}): {f['pinning']}; K/H {_g(f['K/H'][0])}; hot h at "
+                     f"the edge / h_hot {_g(f['h_edge/h_hot arithmetic'][0])} (arithmetic).")
+    floor, lag = mechanism.floor_rule(found), mechanism.lag_rule(found)
+    verdicts = []
+    if floor is not None:
+        verdicts.append(f"with the medium's floor halved, {floor[0]} and {floor[1]} (edge ratio "
+                        f"{_g(floor[2])} ± {_g(floor[3])})")
+    if lag is not None:
+        verdicts.append(f"with h's change held to {cases.MECHANISM_H_CHANGE_LIMIT:.0%} per "
+                        f"step, the lead is {lag}")
+    return ("The drag mechanism (issue 24; every drag run records the hot gas about the clump, "
+            "comparisons.drag.diagnostics; the void edge is where the stacked density of hot "
+            f"particles first reaches {diagnostics.EDGE_LEVEL:g} of the mean, and the "
+            "rules were fixed before the runs in docs/mechanism_plan.md)"
+            + (": " + "; ".join(verdicts) if verdicts else "") + ".\n\n" + "\n".join(lines)
+            + "\n\n" + mechanism.markdown(found))
 
 
 def _h_response(summaries):

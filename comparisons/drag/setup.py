@@ -53,9 +53,9 @@ NEIGHBOURHOOD_RADIUS_MPC = 0.45  # recorded surroundings: the correlation's 400 
 # residence radius (3 h_ij <= 0.21 Mpc at the paper's h) with room to spare
 # The engine options a DragParams field passes to spf.physics.Hydro under the same name: wiring a
 # new Hydro option into the drag suite is a DragParams field plus its name here.
-ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta",
-                  "neighbour_count", "density_estimate", "viscosity_density", "courant",
-                  "energy_factor")
+ENGINE_OPTIONS = ("symmetrisation", "kernel", "n_sph", "smoothing", "alpha", "beta", "eta2",
+                  "balsara", "neighbour_count", "density_estimate", "viscosity_density",
+                  "courant", "energy_factor")
 TC92_PAIRS = ("all", "clump", "none")  # where the Thomas & Couchman gradient applies
 PRIMARY_T, ALTERNATIVE_T = 1e8, 1e7  # set 5 and set 6: the printed reading's medium, and the
 # alternative reading's (docs/design.md, "Drag law"); the rows name them (fixed_rows.MEDIUM)
@@ -105,7 +105,16 @@ class DragParams:
     kernel: str = parameter("cubic_spline_tc92", "SPH kernel", choices=KERNELS)
     alpha: float = parameter(1.0, "Monaghan viscosity alpha", minimum=0.0)
     beta: float = parameter(2.0, "Monaghan viscosity beta", minimum=0.0)
+    eta2: float = parameter(Hydro.eta2, "softening of mu_ij in the viscosity, in units of "
+                            "h_ij^2 (Monaghan 1992)", minimum=0.0)
+    balsara: bool = parameter(False, "Balsara (1995) switch on the viscosity")
     smoothing: str = parameter("hydra", "smoothing-length update", choices=SMOOTHING_MODES)
+    # The h-response experiments (issue 24; docs/mechanism_plan.md): off at the defaults
+    medium_h_floor: float = parameter(1.0, "the hot medium's floor of h as a fraction of h_min "
+                                      "(the clump keeps h_min)", above=0.0)
+    h_change_limit: float = parameter(0.0, "largest fractional change of h in one hydra update "
+                                      "(spf.physics.Hydro.h_change_limit; 0: no limit)",
+                                      minimum=0.0)
     # The engine's choices the paper does not state (spf.physics.Hydro; docs/design.md), at
     # spf's original settings; the ablation tier varies them
     neighbour_count: str = parameter("support", "N_neigh of the h update: particles within 2 h_i "
@@ -293,8 +302,16 @@ def hydro(p, split_viscosity=False):
         options["kernel"] = "cubic_spline"
     elif p.tc92_pairs == "clump":
         options["tc92_group"] = CLUMP
+    floor = medium_h_floor(p)
     return Hydro(**options, h_min=p.h_min_kpc * KPC, gamma=p.gamma,
-                 split_viscosity=split_viscosity)
+                 split_viscosity=split_viscosity,
+                 h_min_groups=((MEDIUM, floor),) if floor != p.h_min_kpc * KPC else (),
+                 h_change_limit=p.h_change_limit if p.h_change_limit > 0 else float("inf"))
+
+
+def medium_h_floor(p):
+    """The hot medium's floor of h (code length): h_min x medium_h_floor."""
+    return p.medium_h_floor * p.h_min_kpc * KPC
 
 
 def grazer_ids(p, count):

@@ -139,8 +139,6 @@ NOT_SWEPT = {
     "cluster_halo": "set 4's 1 Gyr halo: one run per model, not a resolution ladder",
     "infall_clump": "set 4's clump preparation (cached)",
     "cluster_infall": "set 4's infall: the paper's seven runs, not a resolution ladder",
-    "drag_mechanism": "drag_fixed's set 5 with diagnostics recorded: drag_fixed's sweep is its "
-                      "cost",
 }
 
 

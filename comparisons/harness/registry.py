@@ -16,7 +16,6 @@ SCENE_MODULES = {  # in the order spf verify runs them and the report lists them
     "clump_stability": "comparisons.scenes.clump_stability",
     "drag_fixed": "comparisons.scenes.drag_fixed",
     "drag_decelerating": "comparisons.scenes.drag_decelerating",
-    "drag_mechanism": "comparisons.scenes.drag_mechanism",
     "cluster_halo_relax": "comparisons.scenes.cluster_halo_relax",
     "cluster_halo": "comparisons.scenes.cluster_halo",
     "infall_clump": "comparisons.scenes.infall_clump",

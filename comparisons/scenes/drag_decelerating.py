@@ -20,6 +20,7 @@ from reference import drag as drag_law
 from ..common import checks
 from ..common.parameters import parameter
 from ..drag import analysis
+from ..drag import diagnostics
 from ..drag import run_checks
 from ..drag import setup
 
@@ -30,7 +31,8 @@ DESCRIPTION = "cold clump decelerating freely in the hot periodic medium (paper 
 # 1: remoras, the correlation shell (interpolated width, radius in kpc), captured at one sample.
 # 2: the printed a0 is primary ("R_eff" is its fit); remoras by residence and co-motion; the
 #    stacked shell; the clump's state; the run-length rules.
-METRICS_VERSION = 2
+# 3: the mechanism's diagnostics (comparisons.drag.diagnostics).
+METRICS_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -50,8 +52,8 @@ parameter_problems, cost, box = setup.parameter_problems, setup.cost, setup.box
 
 
 def physics(p):
-    return [setup.hydro(p), setup.gravity(p), *setup.repulsion(p), *setup.measurements(),
-            setup.neighbourhood(p)]
+    return [setup.hydro(p, split_viscosity=True), setup.gravity(p), *setup.repulsion(p),
+            *setup.measurements(), setup.neighbourhood(p), diagnostics.hot_neighbourhood(p)]
 
 
 def table_rows(p):
@@ -95,7 +97,7 @@ def summary(result, p):
             "fit_initial_velocity_kms": printed.initial_velocity / kms,
             "fit_initial_velocity_alternative_kms": alternative.initial_velocity / kms,
             "steps_after_transient": int(keep.sum()), "travel_after_transient_mpc": travel,
-            "remora": remora}
+            "remora": remora, "diagnostics": diagnostics.measure(result, p, h_clump, h_hot)}
 
 
 def figure(result, p, out_dir):
@@ -149,6 +151,7 @@ def metrics(result, p):
                                     remora["window_samples"],
                                     remoras_claimed=(p.number_density_factor == 1
                                                      and p.mass_density_factor == 1)),
+        *diagnostics.rows(s["diagnostics"], p),
     ]
     h = {name: s[f"{name}_mpc"] for name in ("h_clump", "h_hot", "h_ij")}
     for row in table_rows(p):

@@ -20,6 +20,7 @@ from spf.physics import Track
 from ..common import checks
 from ..common.parameters import parameter
 from ..drag import analysis
+from ..drag import diagnostics
 from ..drag import run_checks
 from ..drag import runs
 from ..drag import setup
@@ -30,7 +31,8 @@ DESCRIPTION = "cold clump held at constant velocity in the hot periodic medium (
 # Bumped when metrics() gains rows, so that spf verify flags stored runs that lack them.
 # 2: the printed a0 is primary ("R_eff" is its inversion); remoras by residence and co-motion;
 #    the stacked shell; the clump's state; the run-length rules.
-METRICS_VERSION = 2
+# 3: the mechanism's diagnostics (comparisons.drag.diagnostics).
+METRICS_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -53,9 +55,9 @@ parameter_problems, cost, box = setup.parameter_problems, setup.cost, setup.box
 def physics(p):
     track = ([Track(setup.grazer_ids(p, p.track_grazers), name="grazers")]
              if p.track_grazers > 0 else [])
-    return [setup.hydro(p, split_viscosity=p.track_grazers > 0), setup.gravity(p),
+    return [setup.hydro(p, split_viscosity=True), setup.gravity(p),
             *setup.repulsion(p), setup.constraint(p), *setup.measurements(),
-            setup.neighbourhood(p), *track]
+            setup.neighbourhood(p), diagnostics.hot_neighbourhood(p), *track]
 
 
 def figure(result, p, out_dir):
@@ -85,7 +87,8 @@ def summary(result, p):
             "h_clump_mpc": h_clump, "h_hot_mpc": h_hot, "h_ij_mpc": h_ij,
             "mach": float(setup.mach(p)), "cross_section_mpc2": cross_section,
             "steps_after_transient": len(series), "travel_after_transient_mpc": travel,
-            "tau_int_steps": stats.integrated_autocorrelation_time(series), "remora": remora}
+            "tau_int_steps": stats.integrated_autocorrelation_time(series), "remora": remora,
+            "diagnostics": diagnostics.measure(result, p, h_clump, h_hot)}
 
 
 def metrics(result, p):
@@ -130,6 +133,7 @@ def metrics(result, p):
                                     s["travel_after_transient_mpc"], arithmetic,
                                     remora["window_samples"], s["tau_int_steps"],
                                     remoras_claimed=abs(np.log(3.0 * s["mach"])) <= runs.MACH_MATCH),
+        *diagnostics.rows(s["diagnostics"], p),
     ]
 
 
