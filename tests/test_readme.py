@@ -92,6 +92,45 @@ def test_staleness_is_read_from_the_stored_hashes(tmp_path):
     assert line.startswith("STALE: 1 of 3 runs") and "sedov (1)" in line and "sod" not in line
 
 
+def test_a_removed_scene_s_runs_are_stale(tmp_path):
+    from comparisons.harness.staleness import folder_stale_line
+
+    _store_run(tmp_path, "no_longer_a_scene", "case", "1" * 16)
+    line = folder_stale_line(tmp_path)
+    assert line.startswith("STALE: 1 of 1 runs")
+    assert "no_longer_a_scene (1) (the scene no longer exists)" in line
+
+
+@pytest.mark.parametrize("history, since", [
+    ([{"a.py": 2}], "c1"),                                   # changed, still changed
+    ([{"a.py": 2}, {}], ""),                                 # changed, then undone byte for byte
+    ([{"a.py": 2}, {}, {"a.py": 3}], "c3"),                  # undone, changed again
+    ([{"comparisons/new.py": 1}], ""),                       # a new file nothing imported yet
+    ([{"spf/new.py": 1}], "c1"),                             # a new engine file is hashed
+])
+def test_stale_since_is_the_start_of_the_last_change(monkeypatch, history, since):
+    """first_change walks the commits after the runs' revision; a change later undone byte for
+    byte does not make them stale, and a comparisons file the revision lacked counts only through
+    the file that imports it."""
+    from comparisons.harness import provenance, staleness
+
+    files = ["a.py", "comparisons/new.py", "spf/new.py"]
+    base = {"a.py": 1}
+    trees = {"c0": base, **{f"c{k + 1}": {**base, **change} for k, change in enumerate(history)}}
+    commits = [f"c{k + 1}" for k in range(len(history))]
+
+    def git(*arguments):
+        if arguments[0] == "rev-list":
+            return "\n".join(commits)
+        return "0"  # commit times
+
+    monkeypatch.setattr(provenance, "scene_files", lambda module: files)
+    monkeypatch.setattr(provenance, "_git", git)
+    monkeypatch.setattr(provenance, "clean", lambda module: True)
+    monkeypatch.setattr(staleness, "_tree", lambda commit: trees.get(commit))
+    assert staleness.first_change("sod", ["c0"]) == since
+
+
 def test_a_stale_report_opens_its_readme_block_saying_so(tmp_path):
     from comparisons.harness.staleness import current_hash
 

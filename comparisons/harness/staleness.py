@@ -60,23 +60,29 @@ def current_hash(scene):
     return provenance.code_hash(SCENE_MODULES[scene])
 
 
+REMOVED = "removed"  # Stale.since of a scene the registry no longer has
+
+
 def stale(runs):
-    """Per scene, in the order of the runs, its runs whose hash is not the current one."""
+    """Per scene, in the order of the runs, its runs whose hash is not the current one (every
+    run of a scene that is no longer registered)."""
     by_scene = {}
     for run in runs:
-        if run.scene in SCENE_MODULES and run.code_hash != current_hash(run.scene):
+        if run.scene not in SCENE_MODULES or run.code_hash != current_hash(run.scene):
             by_scene.setdefault(run.scene, []).append(run)
     return [Stale(scene, len(group), tuple(sorted({r.revision for r in group if r.revision})),
-                  first_change(scene, [r.revision for r in group]))
+                  first_change(scene, [r.revision for r in group])
+                  if scene in SCENE_MODULES else REMOVED)
             for scene, group in by_scene.items()]
 
 
 def first_change(scene, revisions):
-    """The first commit after the runs' revision (the oldest of them) at which a file of the
-    scene's hashed run code differs from its content at that revision, 12 hex digits:
-    HEAD's first-parent history is walked from the runs' revision (or from the merge that
-    brought it in). "uncommitted changes" when no commit changed them but the working tree
-    does; "" outside git or when the revision is unknown to it."""
+    """The commit since which the scene's hashed run code differs from its content at the runs'
+    revision (the oldest of them), 12 hex digits: the first commit of the last stretch of
+    HEAD's first-parent history, walked from that revision (or from the merge that brought it
+    in), in which it differs (a change later undone byte for byte does not count). "uncommitted
+    changes" when no commit changed them but the working tree does; "" outside git or when the
+    revision is unknown to it."""
     files = provenance.scene_files(SCENE_MODULES[scene])
     known = [r for r in set(revisions) if r and _tree(r) is not None]
     if not known:
@@ -86,10 +92,20 @@ def first_change(scene, revisions):
     before = _tree(base)
     after = (provenance._git("rev-list", "--first-parent", "--ancestry-path", "--reverse",
                              f"{base}..HEAD") or "").split()
+    # a comparisons file the run's revision lacked counts only through the edit of a file that
+    # imports it (which is seen); a new engine or reference file counts itself
+    files = [f for f in files if f in before or f.startswith(provenance.WHOLE_PACKAGES)]
+    since = None
     for commit in after:
         tree = _tree(commit)
-        if tree is not None and any(tree.get(f) != before.get(f) for f in files):
-            return commit[:12]
+        if tree is None:
+            continue
+        if any(tree.get(f) != before.get(f) for f in files):
+            since = since or commit
+        else:
+            since = None
+    if since is not None:
+        return since[:12]
     return "uncommitted changes" if provenance.clean(SCENE_MODULES[scene]) is False else ""
 
 
@@ -117,7 +133,9 @@ def stale_line(stale_scenes, total_runs, kept=True):
     groups = {}
     for s in stale_scenes:
         groups.setdefault(s.since, []).append(f"{s.scene} ({s.runs})")
-    parts = [", ".join(names) + (f" since `{since}`" if since and since != "uncommitted changes"
+    parts = [", ".join(names) + (" (the scene no longer exists)" if since == REMOVED
+                                 else f" since `{since}`" if since
+                                 and since != "uncommitted changes"
                                  else " in uncommitted changes" if since else "")
              for since, names in groups.items()]
     made = ", ".join(f"`{r}`" for r in sorted({r for s in stale_scenes for r in s.revisions}))

@@ -39,9 +39,10 @@ METRICS_VERSION = 3
 class Params(setup.DragParams):
     transient_fraction: float = parameter(0.1, "the fit skips this first fraction of the run "
                                           "(the flow forming)", minimum=0.0, below=1.0)
-    # Kept on here (drag_fixed leaves it out): without it the M=1/3 x1 radius rose in all three
-    # seeds (+1.5 %, t = 2.4) and the remora counts with it (benchmarks/results/drag_speed.md):
-    # within the seed scatter, but not shown equal, so the paper's all-pairs AP3M stays
+    # Kept on here (drag_fixed leaves it out): without it the remora counts rise (M=1/3 x1 over
+    # eight paired seeds; Mach 1 went from 'none' to 3 in a full rebuild), while R_eff and
+    # V_end/V_0 move within their scatter (benchmarks/results/medium_self_gravity.md), so the
+    # paper's all-pairs AP3M stays
     medium_self_gravity: bool = parameter(True, "include the gravity of the hot medium on "
                                           "itself (the paper's AP3M computes every pair)")
 
