@@ -44,7 +44,8 @@ def subset_forces(term, state, velocity, internal_energy, active):
     per_particle = state.per_particle
     n = p.n
     h = p.smoothing_length
-    floor = term.h_floor if np.ndim(term.h_floor) == 0 else term.h_floor[active]
+    floor = term.floor(p)
+    floor = floor if np.ndim(floor) == 0 else floor[active]
     if spec.smoothing == "hydra":
         h[active] = hydra_update(h[active], per_particle["n_neigh"][active], spec.n_sph,
                                  floor, spec.h_change_limit)

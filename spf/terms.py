@@ -14,8 +14,8 @@ import numpy as np
 
 from . import physics
 from .centres import GroupCoreMeasurement
-from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, h_floor, hydra_update,
-                      velocity_divergence_curl)
+from .density import (density_sum, exact_smoothing_lengths, grad_h_factors, h_floor,
+                      hydra_update, velocity_divergence_curl)
 from .hydro import balsara_factor, hydro_forces
 from .hydro_active import start_divergence, subset_forces
 from .kernels import kernel_id
@@ -57,13 +57,12 @@ class HydroTerm:
             raise ValueError("the hydro term needs gas particles (particle_type 0); every "
                              f"one of the {particles.n} particles is collisionless")
         gas = self.gas
-        # the floor of h: h_min, or one per particle (spf.density.h_floor) over all particles
-        self.h_floor = h_floor(spec.h_min, spec.h_min_groups, particles.group)
         h = gas.take(particles.smoothing_length)
         if spec.smoothing == "exact" or np.any(h <= 0.0):
             # Start from the exact count solution whenever h is not given.
             gas.put(particles.smoothing_length, exact_smoothing_lengths(
-                gas.take(particles.position), spec.n_sph, state.box, self.gas_floor()))
+                gas.take(particles.position), spec.n_sph, state.box,
+                self.gas_floor(particles)))
             state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
         elif "n_neigh" not in state.per_particle:
             state.per_particle["n_neigh"] = gas.expand(np.full(gas.n_gas, float(spec.n_sph)))
@@ -143,9 +142,16 @@ class HydroTerm:
         self.builds += 1
         return offsets, index
 
-    def gas_floor(self):
+    def floor(self, particles):
+        """The floor of h of every particle in its current order (spf.density.h_floor; a
+        number when it is one). Made from the groups each time: the integrator re-sorts the
+        particles."""
+        return h_floor(self.spec.h_min, self.spec.h_min_groups, particles.group)
+
+    def gas_floor(self, particles):
         """The floor of h of the gas particles, in their order (a number when it is one)."""
-        return self.h_floor if np.ndim(self.h_floor) == 0 else self.gas.take(self.h_floor)
+        floor = self.floor(particles)
+        return floor if np.ndim(floor) == 0 else self.gas.take(floor)
 
     def add_forces(self, state, velocity, internal_energy):
         if state.active is not None:  # individual time steps: the active particles only
@@ -159,10 +165,10 @@ class HydroTerm:
             if spec.smoothing == "hydra":
                 gas.put(p.smoothing_length, hydra_update(
                     gas.take(p.smoothing_length), gas.take(state.per_particle["n_neigh"]),
-                    spec.n_sph, self.gas_floor(), spec.h_change_limit))
+                    spec.n_sph, self.gas_floor(p), spec.h_change_limit))
             else:
                 gas.put(p.smoothing_length, exact_smoothing_lengths(position, spec.n_sph,
-                                                                    state.box, self.gas_floor()))
+                                                                    state.box, self.gas_floor(p)))
         self.first = False
         h = gas.take(p.smoothing_length)
         offsets, index = self._pair_list(state, position, h)

@@ -7,7 +7,7 @@ import pytest
 from spf.density import h_floor, hydra_update
 from spf.integrator import run
 from spf.particles import Box, Particles
-from spf.physics import Hydro
+from spf.physics import ConstantVelocity, Hydro
 
 
 def test_the_change_limit_caps_the_hydra_factor_both_ways():
@@ -67,3 +67,20 @@ def test_the_options_refuse_bad_values():
         Hydro(h_min_groups=((0, -1.0),))
     with pytest.raises(ValueError, match="h_min_groups must hold"):
         Hydro(h_min_groups=((True, 0.1),))
+
+
+def test_the_group_floors_follow_the_particles_when_they_are_re_sorted():
+    """The integrator re-sorts the particles after each pair-list build: the floors must go
+    with their particles. A clump crossing the box (many builds) keeps h_min on every particle
+    while the medium about it may fall to its own, lower floor."""
+    h_min = 0.2
+    particles = _dense_cloud_in_a_medium()
+    result = run(particles, Box((1.0, 1.0, 1.0)),
+                 [Hydro(h_min=h_min, h_min_groups=((0, 0.02),)),
+                  ConstantVelocity(1, (20.0, 0.0, 0.0))],
+                 t_end=0.02, n_steps=40, progress=False)
+    final = result.particles
+    assert not np.array_equal(final.ids, np.sort(final.ids))  # re-sorted at least once
+    clump = final.group == 1
+    assert np.all(final.smoothing_length[clump] == h_min)
+    assert np.median(final.smoothing_length[~clump]) < 0.7 * h_min
