@@ -92,6 +92,23 @@ def test_staleness_is_read_from_the_stored_hashes(tmp_path):
     assert line.startswith("STALE: 1 of 3 runs") and "sedov (1)" in line and "sod" not in line
 
 
+def test_a_staged_rebuild_is_counted_from_its_finished_runs(tmp_path):
+    from comparisons.harness.staleness import current_hash, staged_line
+
+    (tmp_path / "full").mkdir()
+    assert staged_line(tmp_path / "full") == ""  # no rebuild under way
+    staged = tmp_path / ".rebuild" / "full"
+    for case, code_hash, finished in (("res32", current_hash("sod"), True),
+                                      ("res64", "0" * 16, True), ("res128", current_hash("sod"),
+                                                                  False)):
+        _store_run(staged, "sod", case, code_hash)
+        if finished:
+            (staged / "sod" / case / "metrics.json").write_text("{}")
+    line = staged_line(tmp_path / "full")
+    assert line.startswith("A rebuild is under way: 1 of the 2 finished runs staged in "
+                           "reports/.rebuild/full were made by this code")
+
+
 def test_a_removed_scene_s_runs_are_stale(tmp_path):
     from comparisons.harness.staleness import folder_stale_line
 

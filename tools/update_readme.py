@@ -47,13 +47,15 @@ def _cell(text):
     return str(text).replace("\n", " ").replace("|", "\\|")
 
 
-def block(summary, tier, stale="", style=""):
+def block(summary, tier, stale="", style="", staged=""):
     """A README block: whether its runs are stale (``stale``, a staleness.stale_line), the
     report's headline, its provenance and (unless ``style`` is HEADLINE_ONLY) its claims with
     verdicts."""
     lines = [MARKER.format(tier=tier, style=style, edge="begin"), ""]
     if stale:
         lines += [f"**{stale}**", ""]
+    if staged and stale:
+        lines += [staged, ""]
     if summary.get("incomplete"):  # cases of the tier without a run (verify.incomplete_line)
         lines += [f"**{summary['incomplete']}**", ""]
     headline = summary["headline"]
@@ -81,13 +83,14 @@ def _verdict(claim):
 def updated(readme, reports=ROOT / "reports"):
     """The README with every generated block rebuilt from reports/TIER/summary.json and the
     code hashes of the runs stored beside it."""
-    from comparisons.harness.staleness import folder_stale_line
+    from comparisons.harness.staleness import folder_stale_line, staged_line
 
     def rebuild(match):
         tier = match.group("tier")
         folder = Path(reports) / tier
         summary = json.loads((folder / "summary.json").read_text())
-        return block(summary, tier, folder_stale_line(folder), match.group("style"))
+        return block(summary, tier, folder_stale_line(folder), match.group("style"),
+                     staged_line(folder))
 
     return BLOCK.sub(rebuild, readme)
 

@@ -150,3 +150,42 @@ def folder_stale_line(folder):
     """stale_line for the runs stored in a report folder."""
     runs = stored_runs(folder)
     return stale_line(stale(runs), len(runs))
+
+
+STAGING = ".rebuild"  # reports/.rebuild/NAME: a rebuild of reports/NAME under way (docs/reports.md)
+
+
+def staged_line(report_folder):
+    """One sentence on a rebuild of ``report_folder`` staged beside it (reports/.rebuild/NAME):
+    how many of its finished runs the code checked out made; "" when there is none. In the
+    repository only the committed runs count (a rebuild running here changes nothing until its
+    runs are committed)."""
+    folder = Path(report_folder)
+    staged = folder.parent / STAGING / folder.name
+    if not staged.is_dir():
+        return ""
+    finished = [p.parent for p in sorted(staged.glob("*/*/metrics.json"))
+                if (p.parent / "params.json").exists()]
+    tracked = _tracked(staged)
+    if tracked is not None:
+        finished = [run for run in finished if run / "metrics.json" in tracked]
+    current = 0
+    for run in finished:
+        code = json.loads((run / "params.json").read_text()).get("code", {})
+        scene = run.parent.name
+        current += scene in SCENE_MODULES and code.get("code_hash") == current_hash(scene)
+    return (f"A rebuild is under way: {current} of the {len(finished)} finished runs "
+            f"staged in reports/{STAGING}/{folder.name} were made by this code (docs/reports.md, "
+            "\"A rebuild longer than a sitting\").")
+
+
+def _tracked(folder):
+    """The files git tracks under ``folder`` (absolute paths), or None outside the repository."""
+    try:
+        relative = Path(folder).resolve().relative_to(provenance.REPOSITORY)
+    except ValueError:
+        return None
+    text = provenance._git("ls-files", "--", str(relative))
+    if text is None:
+        return None
+    return {provenance.REPOSITORY / line for line in text.splitlines()}
