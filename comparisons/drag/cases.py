@@ -256,16 +256,21 @@ def fixed_tiers(params_class):
 H_RESPONSE_SETTINGS = ({"courant": 2.0 * Hydro.courant}, {"smoothing": "exact"})
 
 
-def h_response_cases():
-    """Set 5 (Mach 1, PRIMARY_T) in every mean at each H_RESPONSE_SETTINGS, three realisations;
-    its defaults are the full tier's set 5."""
+def set5_setting_cases(prefix, settings):
+    """Set 5 (Mach 1, PRIMARY_T) in every mean at each of ``settings``, three realisations,
+    named "PREFIX SETTING | set5 MEAN"; its defaults are the full tier's set 5."""
     out = {}
-    for setting in H_RESPONSE_SETTINGS:
+    for setting in settings:
         for name in SYMMETRISATIONS:
-            out.update(realised(f"h-response {setting_label(setting)} | set5 {name}", {
+            out.update(realised(f"{prefix} {setting_label(setting)} | set5 {name}", {
                 "symmetrisation": name, "temperature_k": PRIMARY_T,
                 "velocity_kms": velocity(1.0, PRIMARY_T), **setting}))
     return out
+
+
+def h_response_cases():
+    """Set 5 in every mean at each H_RESPONSE_SETTINGS (set5_setting_cases)."""
+    return set5_setting_cases("h-response", H_RESPONSE_SETTINGS)
 
 
 def decelerating_tiers(params_class):
@@ -285,12 +290,5 @@ MECHANISM_SETTINGS = ({"medium_h_floor": MECHANISM_FLOOR},
 
 
 def mechanism_cases():
-    """Set 5 (Mach 1, PRIMARY_T) in every mean at each MECHANISM_SETTINGS, three realisations;
-    its defaults are the full tier's set 5."""
-    out = {}
-    for setting in MECHANISM_SETTINGS:
-        for name in SYMMETRISATIONS:
-            out.update(realised(f"mechanism {setting_label(setting)} | set5 {name}", {
-                "symmetrisation": name, "temperature_k": PRIMARY_T,
-                "velocity_kms": velocity(1.0, PRIMARY_T), **setting}))
-    return out
+    """Set 5 in every mean at each MECHANISM_SETTINGS (set5_setting_cases)."""
+    return set5_setting_cases("mechanism", MECHANISM_SETTINGS)
