@@ -245,6 +245,33 @@ def test_keep_stale_judges_old_runs_and_the_first_line_says_they_are_stale(small
     assert "INCOMPLETE" not in (tmp_path / "b" / "report.md").read_text()  # stale, but judged
 
 
+def test_keep_stale_takes_a_parameter_added_since_the_run_at_its_default(small_report,
+                                                                         tmp_path):
+    """An older run lacks a parameter the scene gained later: --keep-stale still judges it
+    when the case leaves that parameter at its default, and not when the case sets it."""
+    from comparisons.harness.registry import get_scene
+
+    _, out = small_report
+    run_dir = tmp_path / "copy" / "gravity_forces" / "plummer_1000"
+    _copy_runs(out, tmp_path / "copy")
+    params = json.loads((run_dir / "params.json").read_text())
+    name, value = next(iter(params["parameters"].items()))
+    del params["parameters"][name]  # as if the scene had no such parameter then
+    params["code"]["code_hash"] = "0" * 16
+    (run_dir / "params.json").write_text(json.dumps(params))
+    scene = get_scene("gravity_forces")
+    default = getattr(scene.Params(), name)
+    overrides = {k: tuple(v) if isinstance(v, list) else v
+                 for k, v in params["parameters"].items()}
+    summary, reason = verify_module.stored_summary(scene, {**overrides, name: default}, run_dir,
+                                                   keep_stale=True)
+    assert summary is not None and reason.startswith("stale")
+    assert verify_module.stored_summary(scene, {**overrides, name: default}, run_dir)[0] is None
+    if isinstance(default, (int, float)) and not isinstance(default, bool):
+        other = {**overrides, name: default + 1}
+        assert verify_module.stored_summary(scene, other, run_dir, keep_stale=True)[0] is None
+
+
 def test_the_end_of_verify_names_the_failures_and_the_report(tmp_path):
     outcome = verify_module.Outcome(
         SOME_FAILED, tmp_path / "quick", 49, 47, "47 of 49 checks passed",

@@ -114,12 +114,17 @@ class StoredRunError(ValueError):
 def stored_summary(scene, overrides, run_dir, keep_stale=False):
     """(summary, reason): the stored summary of this case when its parameters and code hash
     match the current ones, else (None, why not); with ``keep_stale`` also when only the code
-    hash differs (the reason then starts "stale")."""
+    hash differs (the reason then starts "stale"), a parameter the older code did not have
+    counting as matching when the case leaves it at its default."""
     metrics, params = run_dir / "metrics.json", run_dir / "params.json"
     if not (metrics.exists() and params.exists()):
         return None, "no stored run"
     stored = _read_json(params)
     wanted = plain(params_dict(resolve_params(scene, overrides)))
+    if keep_stale:  # parameters added since the run, at their defaults, are what it ran
+        default = plain(params_dict(resolve_params(scene, {})))
+        recorded = stored.get("parameters", {})
+        wanted = {k: v for k, v in wanted.items() if k in recorded or v != default.get(k)}
     if stored.get("parameters") != wanted:
         keys = sorted(k for k in set(wanted) | set(stored.get("parameters", {}))
                       if stored.get("parameters", {}).get(k, "<absent>") != wanted.get(k,
