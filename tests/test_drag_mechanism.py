@@ -160,6 +160,7 @@ def _found(**settings):
     for label, values in settings.items():
         out[label] = {"K/H": values.get("K/H", (1.35, 0.05)), "S": values.get("S", (1.0, 0.02)),
                       "edge arithmetic": values.get("edge", (60.0, 1.0)),
+                      "E": values.get("E", (1.0, 0.02)),
                       "pinning": "pinned"}
     return out
 
@@ -176,6 +177,35 @@ def test_the_floor_rule():
     between = _found(defaults={}, **{floor: {"edge": (45.0, 1.0)}})
     assert mechanism.floor_rule(between)[0] == "undecided"
     assert mechanism.floor_rule(_found(defaults={})) is None
+
+
+def test_the_clump_floor_rule():
+    clump = mechanism.CLUMP_FLOOR_SETTING
+    defaults = {"E": (1.0, 0.01)}
+    apart = _found(defaults=defaults, **{clump: {"E": (1.1, 0.02), "K/H": (2.3, 0.2)}})
+    assert mechanism.clump_floor_rule(apart)[:2] == (
+        "the edges separate when the floors differ",
+        "lowering the clump's floor restores the spread")
+    together = _found(defaults=defaults, **{clump: {"E": (1.02, 0.02), "edge": (61.0, 1.0)}})
+    verdicts = mechanism.clump_floor_rule(together)
+    assert verdicts[:2] == ("the edges stay together",
+                            "lowering the clump's floor does not restore the spread")
+    assert verdicts[3] == pytest.approx(61.0 / 60.0)
+    assert mechanism.clump_floor_rule(_found(defaults=defaults)) is None
+
+
+def test_the_clump_floor_setting_keeps_the_medium_floor():
+    from comparisons.drag import cases, setup
+    from comparisons.scenes import drag_fixed
+
+    p = drag_fixed.Params(**cases.CLUMP_FLOOR_SETTING)
+    default = drag_fixed.Params()
+    assert setup.medium_h_floor(p) == setup.medium_h_floor(default)
+    assert p.h_min_kpc == 0.5 * default.h_min_kpc
+    assert p.clear_radius_kpc == default.clear_radius_kpc
+    hydro = setup.hydro(p)
+    assert hydro.h_min == 0.5 * setup.hydro(default).h_min
+    assert dict(hydro.h_min_groups) == {setup.MEDIUM: setup.medium_h_floor(default)}
 
 
 def test_the_lag_rule():

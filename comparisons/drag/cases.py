@@ -285,8 +285,14 @@ def decelerating_tiers(params_class):
 # holding the clump at its kernel's rim, 2h = r, must shrink h by ~1.25 kpc per step, 2.5 % of
 # an h of 50 kpc; hydra's own relaxation allows ~7 % at twice N_SPH).
 MECHANISM_FLOOR, MECHANISM_H_CHANGE_LIMIT = 0.5, 0.01
+# The third test (docs/mechanism_plan.md, "The clump's floor"): the clump's floor halved while the
+# medium keeps its own (h_min halved, the medium's floor twice the new h_min: 36 kpc as before).
+CLUMP_FLOOR = 0.5
+CLUMP_FLOOR_SETTING = {"h_min_kpc": CLUMP_FLOOR * setup.DragParams.h_min_kpc,
+                       "medium_h_floor": 1.0 / CLUMP_FLOOR}
 MECHANISM_SETTINGS = ({"medium_h_floor": MECHANISM_FLOOR},
-                      {"h_change_limit": MECHANISM_H_CHANGE_LIMIT})
+                      {"h_change_limit": MECHANISM_H_CHANGE_LIMIT},
+                      CLUMP_FLOOR_SETTING)
 
 
 def mechanism_cases():

@@ -16,6 +16,13 @@ against 1 ("it does not"), at PINNING_SIGNIFICANCE standard errors; (2) a rise o
 above the defaults' by more than PINNING_SIGNIFICANCE standard errors of the difference means
 "lowering the floor restores the spread".
 
+The clump's-floor rule (the same file, fixed before its runs), at the clump's floor halved with
+the medium's kept: (1) E rising above the defaults' E by more than PINNING_SIGNIFICANCE standard
+errors of the difference means "the edges separate when the floors differ", else "the edges stay
+together"; (2) as the floor rule's (2), "lowering the clump's floor restores the spread". The
+arithmetic edge over the defaults' is given beside them, without a verdict: the clump relaxes to
+a larger radius at the lower floor, and the edge is measured from its centre.
+
 The lag rule (fixed with the setting, before its runs), at hydra's h change held to
 h_change_limit per step: the lead predicts that a lagging h separates the edges and restores the
 spread; "supported" when K/H or S rises above the defaults' by more than PINNING_SIGNIFICANCE
@@ -68,6 +75,7 @@ def pinning(ratio, error, nominal, significance=PINNING_SIGNIFICANCE):
 
 FLOOR_SETTING = cases.setting_label({"medium_h_floor": cases.MECHANISM_FLOOR})
 LAG_SETTING = cases.setting_label({"h_change_limit": cases.MECHANISM_H_CHANGE_LIMIT})
+CLUMP_FLOOR_SETTING = cases.setting_label(cases.CLUMP_FLOOR_SETTING)
 
 
 def _consistent(value, error, target, significance=PINNING_SIGNIFICANCE):
@@ -97,8 +105,7 @@ def floor_rule(found):
     None when it or the defaults did not run."""
     if FLOOR_SETTING not in found or "defaults" not in found:
         return None
-    ratio, error = _ratio(found[FLOOR_SETTING]["edge arithmetic"],
-                          found["defaults"]["edge arithmetic"])
+    ratio, error = edge_ratio(found, FLOOR_SETTING)
     half = _consistent(ratio, error, cases.MECHANISM_FLOOR)
     one = _consistent(ratio, error, 1.0)
     edge = ("the floor sets the edge" if half and not one else
@@ -107,6 +114,26 @@ def floor_rule(found):
     spread = ("lowering the floor restores the spread" if restored else
               "lowering the floor does not restore the spread")
     return edge, spread, ratio, error
+
+
+def edge_ratio(found, label):
+    """The arithmetic void edge at setting ``label`` over the defaults', and its error."""
+    return _ratio(found[label]["edge arithmetic"], found["defaults"]["edge arithmetic"])
+
+
+def clump_floor_rule(found):
+    """(the edges' verdict, the spread's verdict, E's rise in standard errors, the arithmetic
+    edge over the defaults', its error) at CLUMP_FLOOR_SETTING, or None when it or the defaults
+    did not run."""
+    if CLUMP_FLOOR_SETTING not in found or "defaults" not in found:
+        return None
+    separation = rise(found, "E", CLUMP_FLOOR_SETTING)
+    edges = ("the edges separate when the floors differ"
+             if separation > PINNING_SIGNIFICANCE else "the edges stay together")
+    restored = spread_restored(found, CLUMP_FLOOR_SETTING)
+    spread = ("lowering the clump's floor restores the spread" if restored else
+              "lowering the clump's floor does not restore the spread")
+    return (edges, spread, separation, *edge_ratio(found, CLUMP_FLOOR_SETTING))
 
 
 def lag_rule(found):
@@ -202,6 +229,18 @@ def rows(models, params_class):
             "", f"{edge}; {spread} (K/H {rise(found, 'K/H', FLOOR_SETTING):+.2f}, S "
             f"{rise(found, 'S', FLOOR_SETTING):+.2f} standard errors); rule fixed before the "
             "runs, docs/mechanism_plan.md", error))
+    clump = clump_floor_rule(found)
+    if clump is not None:
+        edges, spread, separation, ratio, error = clump
+        out.append(checks.info(
+            f"{PREFIX}: the clump's-floor rule (rise of E, the clump's floor halved over the "
+            f"defaults, in standard errors; > {PINNING_SIGNIFICANCE:g}: the edges separate)",
+            separation, "standard errors",
+            f"{edges}; {spread} (K/H {rise(found, 'K/H', CLUMP_FLOOR_SETTING):+.2f}, S "
+            f"{rise(found, 'S', CLUMP_FLOOR_SETTING):+.2f} standard errors); pinning there: "
+            f"{found[CLUMP_FLOOR_SETTING]['pinning']}; arithmetic edge over the defaults' "
+            f"{ratio:.3g} ± {error:.2g} (the relaxed clump is larger at the lower floor); rule "
+            "fixed before the runs, docs/mechanism_plan.md"))
     lag = lag_rule(found)
     if lag is not None:
         sigmas = {q: rise(found, q, LAG_SETTING) for q in ("K/H", "S")}

@@ -243,6 +243,11 @@ def _mechanism(summaries):
     if floor is not None:
         verdicts.append(f"with the medium's floor halved, {floor[0]} and {floor[1]} (edge ratio "
                         f"{_g(floor[2])} ± {_g(floor[3])})")
+    clump = mechanism.clump_floor_rule(found)
+    if clump is not None:
+        verdicts.append(f"with the clump's floor halved and the medium's kept, {clump[0]} (E "
+                        f"rose {clump[2]:+.2f} standard errors; pinning there: "
+                        f"{found[mechanism.CLUMP_FLOOR_SETTING]['pinning']}) and {clump[1]}")
     if lag is not None:
         verdicts.append(f"with h's change held to {cases.MECHANISM_H_CHANGE_LIMIT:.0%} per "
                         f"step, the lead is {lag}")
