@@ -213,3 +213,19 @@ def test_the_lag_rule():
     assert mechanism.lag_rule(_found(defaults={}, **{lag: {"S": (1.2, 0.03)}})) == "supported"
     assert mechanism.lag_rule(_found(defaults={}, **{lag: {}})) == "not supported"
     assert mechanism.lag_rule(_found(**{lag: {}})) is None
+
+
+@pytest.mark.parametrize("kernel", ["cubic_spline", "cubic_spline_tc92", "wendland_c2"])
+@pytest.mark.parametrize("symmetrisation", ["kernel", "arithmetic", "geometric", "harmonic"])
+def test_a_hot_particle_at_its_rim_feels_the_clump_inside_2_h_clump_in_every_mean(
+        symmetrisation, kernel):
+    """docs/mechanism_plan.md ("Why the pinning can be exact"), with the engine's own pair
+    kernel: a hot particle whose h holds the clump particle at its kernel's rim (2 h_i = r)
+    interacts with it exactly when r < 2 h_c, whatever the mean of h."""
+    from spf.kernels import KERNELS
+    from spf.symmetrisation import SYMMETRISATIONS, pair_dwdr
+
+    h_c = 36.0
+    for r in np.linspace(2.0, 140.0, 70):  # never exactly 2 h_c = 72
+        force = pair_dwdr(r, 0.5 * r, h_c, SYMMETRISATIONS[symmetrisation], KERNELS[kernel])
+        assert (force != 0.0) == (r < 2.0 * h_c), r
