@@ -178,6 +178,8 @@ def measure(models, params_class):
         found = {"K/H": _ratio(drags["kernel"], drags["harmonic"]),
                  "S": _ratio(radii["arithmetic"], radii["harmonic"])}
         nominal = {}
+        found["2 h_clump"] = _mean_and_error(
+            [2e3 * by_mean[name].mean("h_clump") for name in MEANS])  # kpc
         for name in MEANS:
             m = by_mean[name]
             h_hot, h_clump = m.mean("h_hot"), m.mean("h_clump")
@@ -274,6 +276,7 @@ def markdown(found):
                   ("S (R_eff, arithmetic / harmonic)", "S"),
                   *((f"void edge [kpc], {m}", f"edge {m}") for m in MEANS),
                   *((f"nominal 2 h_ij [kpc], {m}", f"nominal {m}") for m in MEANS),
+                  ("2 h_clump [kpc] (every mean's reach for a hot h at its rim)", "2 h_clump"),
                   ("E (edge arithmetic / harmonic)", "E"),
                   ("E if the edge follows the mean", "E nominal"),
                   ("pinning rule", "pinning"),

@@ -236,7 +236,8 @@ def _mechanism(summaries):
         nominal = ", ".join(_g(f[f"nominal {m}"][0]) for m in mechanism.MEANS)
         lines.append(f"- {label}: void edges {edges} kpc against nominal 2 h_ij {nominal} kpc; "
                      f"E = {_g(f['E'][0])} ± {_g(f['E'][1])} (pinned 1, following the mean "
-                     f"{_g(f['E nominal'][0])}): {f['pinning']}; K/H {_g(f['K/H'][0])}; hot h at "
+                     f"{_g(f['E nominal'][0])}): {f['pinning']}; 2 h_clump {_g(f['2 h_clump'][0])} "
+            f"kpc; K/H {_g(f['K/H'][0])}; hot h at "
                      f"the edge / h_hot {_g(f['h_edge/h_hot arithmetic'][0])} (arithmetic).")
     floor, lag = mechanism.floor_rule(found), mechanism.lag_rule(found)
     verdicts = []
@@ -254,7 +255,9 @@ def _mechanism(summaries):
     return ("The drag mechanism (issue 24; every drag run records the hot gas about the clump, "
             "comparisons.drag.diagnostics; the void edge is where the stacked density of hot "
             f"particles first reaches {diagnostics.EDGE_LEVEL:g} of the mean, and the "
-            "rules were fixed before the runs in docs/mechanism_plan.md)"
+            "rules were fixed before the runs in docs/mechanism_plan.md, which also shows why a "
+            "hot particle whose h holds the clump at its kernel's rim, or sits at the clump's "
+            "h, interacts with it inside 2 h_clump in every mean)"
             + (": " + "; ".join(verdicts) if verdicts else "") + ".\n\n" + "\n".join(lines)
             + "\n\n" + mechanism.markdown(found))
 
