@@ -192,6 +192,11 @@ def test_the_clump_floor_rule():
                             "lowering the clump's floor does not restore the spread")
     assert verdicts[3] == pytest.approx(61.0 / 60.0)
     assert mechanism.clump_floor_rule(_found(defaults=defaults)) is None
+    # one realisation with an edge: no standard error, so nothing to decide with
+    alone = _found(defaults=defaults, **{clump: {"E": (1.03, float("nan")),
+                                                 "K/H": (1.4, float("nan"))}})
+    assert mechanism.clump_floor_rule(alone)[:2] == (
+        "undecided", "the spread: undecided (a standard error is missing)")
 
 
 def test_the_clump_floor_setting_keeps_the_medium_floor():
@@ -226,6 +231,6 @@ def test_a_hot_particle_at_its_rim_feels_the_clump_inside_2_h_clump_in_every_mea
     from spf.symmetrisation import SYMMETRISATIONS, pair_dwdr
 
     h_c = 36.0
-    for r in np.linspace(2.0, 140.0, 70):  # never exactly 2 h_c = 72
+    for r in np.linspace(2.5, 140.5, 70):  # steps of 2 kpc, never exactly 2 h_c = 72
         force = pair_dwdr(r, 0.5 * r, h_c, SYMMETRISATIONS[symmetrisation], KERNELS[kernel])
         assert (force != 0.0) == (r < 2.0 * h_c), r

@@ -155,7 +155,8 @@ def fixed_full_cases(params_class):
 
 def experiment_cases():
     """Issue 24's experiments on the paper's mechanism, run in the full tier: the h-response
-    (24 runs), the floor and the lag (24) and set 6 under each reading (28)."""
+    (24 runs), the medium's floor, the lag and the clump's floor (36) and set 6 under each
+    reading (28)."""
     return {**h_response_cases(), **mechanism_cases(), **set6_reading_cases()}
 
 
@@ -279,7 +280,7 @@ def decelerating_tiers(params_class):
             "ablation": ablation_cases(DECELERATING_CLAIM_MODELS, params_class)}
 
 
-# The two tests of the pinning lead fixed in docs/mechanism_plan.md, beside the h-response
+# The tests of the pinning lead fixed in docs/mechanism_plan.md, beside the h-response
 # settings: the medium's h floor halved (the clump keeps h_min), and hydra's h update held to a
 # 1 % change per step (a lag: the clump approaches ~2.5 kpc per step at Mach 1, so a hot particle
 # holding the clump at its kernel's rim, 2h = r, must shrink h by ~1.25 kpc per step, 2.5 % of

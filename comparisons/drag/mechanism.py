@@ -1,6 +1,6 @@
 """The drag mechanism across set 5's runs in drag_fixed (issue 24; report code: it reads stored
 rows only): per setting (the defaults, the h-response settings, the medium's floor halved, h's
-change limited per step), set 5's spread (K/H, S), the void edge in each mean against its
+change limited per step, the clump's floor halved), set 5's spread (K/H, S), the void edge in each mean against its
 nominal 2 h_ij, the hot h and neighbour count there, the remoras' forces by kind, and the rules.
 
 The pinning rule (docs/mechanism_plan.md, fixed before the runs): at each setting the ratio
@@ -84,20 +84,32 @@ def _consistent(value, error, target, significance=PINNING_SIGNIFICANCE):
 
 
 def rise(found, quantity, label):
-    """(setting - defaults) / the standard error of the difference; nan when either is missing."""
+    """(setting - defaults) / the standard error of the difference; nan when either, or the
+    error of either (fewer than two realisations), is missing."""
     if label not in found or "defaults" not in found:
         return float("nan")
     (a, a_error), (b, b_error) = found[label][quantity], found["defaults"][quantity]
+    if not (np.isfinite(a_error) and np.isfinite(b_error)):
+        return float("nan")
     return stats.significance(a, a_error, b, b_error)
 
 
 def spread_restored(found, label):
-    """True, False, or None (a setting or the defaults missing): K/H or S rose by more than
-    PINNING_SIGNIFICANCE standard errors of the difference."""
+    """True, False, or None (a setting, the defaults or a standard error missing): K/H or S
+    rose by more than PINNING_SIGNIFICANCE standard errors of the difference."""
     sigmas = [rise(found, q, label) for q in ("K/H", "S")]
     if not all(np.isfinite(sigmas)):
         return None
     return max(sigmas) > PINNING_SIGNIFICANCE
+
+
+def spread_verdict(found, label, lowering):
+    """"LOWERING restores the spread", "... does not restore the spread", or "the spread:
+    undecided" when a standard error is missing (spread_restored)."""
+    restored = spread_restored(found, label)
+    if restored is None:
+        return "the spread: undecided (a standard error is missing)"
+    return f"{lowering} {'restores' if restored else 'does not restore'} the spread"
 
 
 def floor_rule(found):
@@ -110,10 +122,7 @@ def floor_rule(found):
     one = _consistent(ratio, error, 1.0)
     edge = ("the floor sets the edge" if half and not one else
             "the floor does not set the edge" if one and not half else "undecided")
-    restored = spread_restored(found, FLOOR_SETTING)
-    spread = ("lowering the floor restores the spread" if restored else
-              "lowering the floor does not restore the spread")
-    return edge, spread, ratio, error
+    return edge, spread_verdict(found, FLOOR_SETTING, "lowering the floor"), ratio, error
 
 
 def edge_ratio(found, label):
@@ -128,11 +137,10 @@ def clump_floor_rule(found):
     if CLUMP_FLOOR_SETTING not in found or "defaults" not in found:
         return None
     separation = rise(found, "E", CLUMP_FLOOR_SETTING)
-    edges = ("the edges separate when the floors differ"
-             if separation > PINNING_SIGNIFICANCE else "the edges stay together")
-    restored = spread_restored(found, CLUMP_FLOOR_SETTING)
-    spread = ("lowering the clump's floor restores the spread" if restored else
-              "lowering the clump's floor does not restore the spread")
+    edges = ("undecided" if not np.isfinite(separation) else
+             "the edges separate when the floors differ" if separation > PINNING_SIGNIFICANCE
+             else "the edges stay together")
+    spread = spread_verdict(found, CLUMP_FLOOR_SETTING, "lowering the clump's floor")
     return (edges, spread, separation, *edge_ratio(found, CLUMP_FLOOR_SETTING))
 
 
@@ -178,8 +186,8 @@ def measure(models, params_class):
         found = {"K/H": _ratio(drags["kernel"], drags["harmonic"]),
                  "S": _ratio(radii["arithmetic"], radii["harmonic"])}
         nominal = {}
-        found["2 h_clump"] = _mean_and_error(
-            [2e3 * by_mean[name].mean("h_clump") for name in MEANS])  # kpc
+        found["2 h_clump"] = (2e3 * float(np.mean([by_mean[name].mean("h_clump")
+                                                   for name in MEANS])), float("nan"))  # kpc
         for name in MEANS:
             m = by_mean[name]
             h_hot, h_clump = m.mean("h_hot"), m.mean("h_clump")
@@ -276,7 +284,8 @@ def markdown(found):
                   ("S (R_eff, arithmetic / harmonic)", "S"),
                   *((f"void edge [kpc], {m}", f"edge {m}") for m in MEANS),
                   *((f"nominal 2 h_ij [kpc], {m}", f"nominal {m}") for m in MEANS),
-                  ("2 h_clump [kpc] (every mean's reach for a hot h at its rim)", "2 h_clump"),
+                  ("2 h_clump [kpc] (every mean's reach for a hot h at its rim or at h_clump)",
+                   "2 h_clump"),
                   ("E (edge arithmetic / harmonic)", "E"),
                   ("E if the edge follows the mean", "E nominal"),
                   ("pinning rule", "pinning"),

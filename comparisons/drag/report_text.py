@@ -236,9 +236,9 @@ def _mechanism(summaries):
         nominal = ", ".join(_g(f[f"nominal {m}"][0]) for m in mechanism.MEANS)
         lines.append(f"- {label}: void edges {edges} kpc against nominal 2 h_ij {nominal} kpc; "
                      f"E = {_g(f['E'][0])} ± {_g(f['E'][1])} (pinned 1, following the mean "
-                     f"{_g(f['E nominal'][0])}): {f['pinning']}; 2 h_clump {_g(f['2 h_clump'][0])} "
-            f"kpc; K/H {_g(f['K/H'][0])}; hot h at "
-                     f"the edge / h_hot {_g(f['h_edge/h_hot arithmetic'][0])} (arithmetic).")
+                     f"{_g(f['E nominal'][0])}): {f['pinning']}; 2 h_clump "
+                     f"{_g(f['2 h_clump'][0])} kpc; K/H {_g(f['K/H'][0])}; hot h at the edge / "
+                     f"h_hot {_g(f['h_edge/h_hot arithmetic'][0])} (arithmetic).")
     floor, lag = mechanism.floor_rule(found), mechanism.lag_rule(found)
     verdicts = []
     if floor is not None:
@@ -246,9 +246,12 @@ def _mechanism(summaries):
                         f"{_g(floor[2])} ± {_g(floor[3])})")
     clump = mechanism.clump_floor_rule(found)
     if clump is not None:
-        verdicts.append(f"with the clump's floor halved and the medium's kept, {clump[0]} (E "
-                        f"rose {clump[2]:+.2f} standard errors; pinning there: "
-                        f"{found[mechanism.CLUMP_FLOOR_SETTING]['pinning']}) and {clump[1]}")
+        verdicts.append(
+            f"with the clump's floor halved and the medium's kept, {clump[0]} (E rose "
+            f"{clump[2]:+.2f} standard errors; pinning there: "
+            f"{found[mechanism.CLUMP_FLOOR_SETTING]['pinning']}) and {clump[1]} (the "
+            f"arithmetic edge over the defaults' {_g(clump[3])} ± {_g(clump[4])}; the clump "
+            "relaxes larger at the lower floor)")
     if lag is not None:
         verdicts.append(f"with h's change held to {cases.MECHANISM_H_CHANGE_LIMIT:.0%} per "
                         f"step, the lead is {lag}")
