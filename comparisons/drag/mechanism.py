@@ -199,6 +199,9 @@ def measure(models, params_class):
                 m.values("hot h at the void edge / h_hot"))
             found[f"N_edge {name}"] = _mean_and_error(
                 m.values("hot neighbour count at the void edge"))
+            found[f"h_clump {name}"] = _mean_and_error(1e3 * np.asarray(m.values("h_clump")))
+            found[f"r_half end {name}"] = _mean_and_error(
+                m.values("clump: half-mass radius at the end"))
             for kind in FORCE_KINDS:
                 found[f"{kind} {name}"] = _mean_and_error(
                     m.values(f"remora force along the motion: {kind}"))
@@ -291,6 +294,9 @@ def markdown(found):
                   ("pinning rule", "pinning"),
                   *((f"hot h at the edge / h_hot, {m}", f"h_edge/h_hot {m}") for m in MEANS),
                   *((f"hot N_neigh at the edge, {m}", f"N_edge {m}") for m in MEANS),
+                  *((f"h_clump [kpc], {m}", f"h_clump {m}") for m in MEANS),
+                  *((f"clump half-mass radius at the end [kpc], {m}", f"r_half end {m}")
+                    for m in MEANS),
                   *((f"remora force, {k}, {m} [(km/s)^2/Mpc]", f"{k} {m}")
                     for k in FORCE_KINDS for m in MEANS)]
     for title, key in quantities:
