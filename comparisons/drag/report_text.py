@@ -247,7 +247,7 @@ def _mechanism(summaries):
     clump = mechanism.clump_floor_rule(found)
     if clump is not None:
         verdicts.append(
-            f"with the clump's floor halved and the medium's kept, {clump[0]} (E rose "
+            f"with the clump's floor halved and the medium's kept, {clump[0]} (E moved by "
             f"{clump[2]:+.2f} standard errors; pinning there: "
             f"{found[mechanism.CLUMP_FLOOR_SETTING]['pinning']}) and {clump[1]} (the "
             f"arithmetic edge over the defaults' {_g(clump[3])} ± {_g(clump[4])}; the clump "
