@@ -104,6 +104,23 @@ def test_a_clump_slowing_by_eq1_gives_its_r_eff_back(tmp_path, capsys):
     assert (tmp_path / "s" / "drag_score.png").stat().st_size > 0
 
 
+def test_an_external_files_h_is_floored_per_group_as_spf_floors_it(tmp_path, capsys):
+    # the hot medium has its own floor (setup.medium_h_floor, a multiple of h_min); raised
+    # above the medium's density h, the hot h must be that floor while the clump keeps h_min,
+    # and the note must say so; floored at h_min for both, h_hot would be the density h
+    paths, p = _series(tmp_path)
+    floor = 3.0
+    code, _, err = _score([*paths, "--set", f"medium_h_floor={floor:g}", "--out", tmp_path / "s"],
+                          capsys)
+    assert code in (0, 1), err
+    summary = json.loads((tmp_path / "s" / "metrics.json").read_text())
+    rows = {r["check"]: r for r in summary["checks"]}
+    assert rows["h_hot"]["measured"] == pytest.approx(floor * p.h_min_kpc * setup.KPC)
+    assert rows["h_clump"]["measured"] == pytest.approx(p.h_min_kpc * setup.KPC)
+    assert any(f"the hot medium's floor {floor * p.h_min_kpc:g} kpc" in note
+               for note in summary["notes"])
+
+
 def test_the_clump_can_be_named_by_an_ids_file(tmp_path, capsys):
     paths, p = _series(tmp_path)
     with h5py.File(paths[0], "r+") as f:

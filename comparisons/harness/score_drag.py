@@ -19,9 +19,9 @@ spf.physics.GroupMotion finds it); R_eff fitted to it through eq. 1
 (comparisons.drag.analysis.deceleration_fit, reference.drag) for the printed a0 = 1e-9 cm and,
 as info rows, the alternative a0 = 1e-10 cm; h_clump, h_hot, h_ij from the final snapshot
 (analysis.smoothing_lengths), with spf's h at each particle's density where the file is not
-spf's (harness/score.py), floored at h_min as spf's smoothing is in this scene; the clump's
-compactness at the start and the end (drag.run_checks.clump_state_rows); the clump's travel
-after the transient against the too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
+spf's (harness/score.py), floored as spf floors h in this scene (at h_min, the hot medium at
+its own floor, setup.medium_h_floor); the clump's compactness at the start and the end
+(drag.run_checks.clump_state_rows); the clump's travel after the transient against the too-short rule; and the paper's Table 1 and 2 rows for this model (drag_decelerating.table_rows
 and table_comparison) as the run's info rows, and judged, within the combined error under the
 printed a0, as spf verify's tier judges a model (drag.decelerating_rows.table_mean_rows) with
 this run its one realisation: our error is then the fit's alone, where spf's own x1 models pool
@@ -387,12 +387,16 @@ def score_drag_series(paths, *, ids=None, group=None, resolution=None, time=None
 
     particles = final.particles.copy()
     particles.group = np.where(masks[-1], setup.CLUMP, setup.MEDIUM).astype(np.int32)
-    if not final.by_spf:  # spf's h in this scene: from the density, floored at h_min
+    if not final.by_spf:  # spf's h in this scene: from the density, floored as spf floors it
+        floor = np.where(particles.group == setup.MEDIUM, setup.medium_h_floor(p),
+                         p.h_min_kpc * setup.KPC)
         particles.smoothing_length = np.maximum(scene_smoothing_length(particles, p.n_sph),
-                                                p.h_min_kpc * setup.KPC)
+                                                floor)
         final.notes.append(f"{final.label}: smoothing lengths are the scene's, (1/2)(3 N_SPH "
                            f"m/(4 pi rho))^(1/3) with N_SPH = {p.n_sph}, and at least h_min = "
-                           f"{p.h_min_kpc:g} kpc as spf's hydra smoothing keeps them")
+                           f"{p.h_min_kpc:g} kpc (the hot medium's floor "
+                           f"{setup.medium_h_floor(p) / setup.KPC:g} kpc) as spf's hydra "
+                           "smoothing keeps them")
     h_clump, h_hot, h_ij = analysis.smoothing_lengths(particles, centres[-1], p)
     measured = {"time": times, "centre": centres, "velocity": velocity,
                 "half_mass_radius": np.array([half for _, _, half in motion]),
