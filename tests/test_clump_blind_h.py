@@ -1,0 +1,74 @@
+"""benchmarks/clump_blind_h.py's patch of the neighbour count (docs/mechanism_plan.md, "The
+clump-blind h probe"): a hot particle's N_neigh must lose exactly the clump particles within its
+2 h_i, periodic images included, and nothing else may change."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from spf.density import density_sum
+from spf.kernels import KERNEL_CUBIC_SPLINE
+from spf.neighbours import kernel_lengths, neighbour_list
+from spf.particles import Box
+from spf.symmetrisation import SYMMETRISATION_ARITHMETIC
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+def _tool():
+    spec = importlib.util.spec_from_file_location("clump_blind_h", BENCHMARKS / "clump_blind_h.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    return tool
+
+
+def _brute_counts(position, h, length, keep):
+    d = position[:, None, :] - position[None, :, :]
+    d -= length * np.round(d / length)
+    r2 = np.einsum("ijk,ijk->ij", d, d)
+    return ((r2 < 4.0 * h[:, None] ** 2) & keep[None, :]).sum(axis=1)
+
+
+def _particles(seed=1, n_hot=300, n_clump=20, length=1.0):
+    rng = np.random.default_rng(seed)
+    hot = rng.uniform(0.0, length, (n_hot, 3))
+    clump = (np.array([0.02, 0.5, 0.5]) + rng.normal(0.0, 0.03, (n_clump, 3))) % length
+    position = np.vstack([hot, clump])  # the clump straddles the box's x = 0 face
+    mass = np.r_[np.full(n_hot, 1.0), np.full(n_clump, 0.3)]
+    h = np.r_[rng.uniform(0.08, 0.14, n_hot), np.full(n_clump, 0.03)]
+    return position, mass, h, Box((length,) * 3)
+
+
+def _counts(function, position, mass, h, box):
+    offsets, index, _, _ = neighbour_list(position, 2.0 * h, box)
+    density, counts = np.empty(len(h)), np.empty(len(h))
+    function(position, mass, h, offsets, index, kernel_lengths(box), SYMMETRISATION_ARITHMETIC,
+             KERNEL_CUBIC_SPLINE, density, counts)
+    return density, counts
+
+
+def test_a_hot_particle_counts_no_clump_particle_and_the_rest_is_unchanged():
+    position, mass, h, box = _particles()
+    plain_density, plain = _counts(density_sum, position, mass, h, box)
+    density, blind = _counts(_tool().clump_blind(density_sum), position, mass, h, box)
+    clump = mass == 0.3
+    everything = _brute_counts(position, h, 1.0, np.ones(len(h), bool))
+    hot_only = _brute_counts(position, h, 1.0, ~clump)
+    assert np.array_equal(plain, everything)  # the count the patch starts from: spf's
+    assert np.array_equal(blind[~clump], hot_only[~clump])
+    assert (blind[~clump] < plain[~clump]).sum() > 10  # the test has hot particles near it
+    assert np.array_equal(blind[clump], plain[clump])
+    assert np.array_equal(density, plain_density)
+
+
+def test_particles_of_one_mass_are_left_alone_and_three_masses_refused():
+    position, mass, h, box = _particles()
+    blind = _tool().clump_blind(density_sum)
+    _, plain = _counts(density_sum, position, np.ones(len(h)), h, box)
+    _, same = _counts(blind, position, np.ones(len(h)), h, box)
+    assert np.array_equal(same, plain)
+    mass[:5] = 2.0
+    with pytest.raises(ValueError, match="3 particle masses"):
+        _counts(blind, position, mass, h, box)
