@@ -1,6 +1,7 @@
-"""benchmarks/clump_blind_h.py's patch of the neighbour count (docs/mechanism_plan.md, "The
-clump-blind h probe"): a hot particle's N_neigh must lose exactly the clump particles within its
-2 h_i, periodic images included, and nothing else may change."""
+"""benchmarks/hot_h_probes.py's patches of the neighbour count (docs/mechanism_plan.md, "The
+clump-blind h probe" and "The frozen hot h bracket"): a hot particle's N_neigh must lose exactly
+the clump particles within its 2 h_i, periodic images included, or be N_SPH, so that hydra's
+update keeps its h; nothing else may change."""
 
 import importlib.util
 from pathlib import Path
@@ -8,17 +9,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from spf.density import density_sum
+from spf.density import density_sum, hydra_update
 from spf.kernels import KERNEL_CUBIC_SPLINE
 from spf.neighbours import kernel_lengths, neighbour_list
 from spf.particles import Box
 from spf.symmetrisation import SYMMETRISATION_ARITHMETIC
 
+N_SPH = 32
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("clump_blind_h", BENCHMARKS / "clump_blind_h.py")
+    spec = importlib.util.spec_from_file_location("hot_h_probes", BENCHMARKS / "hot_h_probes.py")
     tool = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(tool)
     return tool
@@ -52,7 +54,8 @@ def _counts(function, position, mass, h, box):
 def test_a_hot_particle_counts_no_clump_particle_and_the_rest_is_unchanged():
     position, mass, h, box = _particles()
     plain_density, plain = _counts(density_sum, position, mass, h, box)
-    density, blind = _counts(_tool().clump_blind(density_sum), position, mass, h, box)
+    density, blind = _counts(_tool().probed(density_sum, "clump_blind", N_SPH), position, mass,
+                             h, box)
     clump = mass == 0.3
     everything = _brute_counts(position, h, 1.0, np.ones(len(h), bool))
     hot_only = _brute_counts(position, h, 1.0, ~clump)
@@ -65,10 +68,21 @@ def test_a_hot_particle_counts_no_clump_particle_and_the_rest_is_unchanged():
 
 def test_particles_of_one_mass_are_left_alone_and_three_masses_refused():
     position, mass, h, box = _particles()
-    blind = _tool().clump_blind(density_sum)
+    blind = _tool().probed(density_sum, "clump_blind", N_SPH)
     _, plain = _counts(density_sum, position, np.ones(len(h)), h, box)
     _, same = _counts(blind, position, np.ones(len(h)), h, box)
     assert np.array_equal(same, plain)
     mass[:5] = 2.0
     with pytest.raises(ValueError, match="3 particle masses"):
         _counts(blind, position, mass, h, box)
+
+
+def test_a_frozen_hot_h_is_kept_by_hydras_update_and_the_clumps_is_not():
+    position, mass, h, box = _particles()
+    _, plain = _counts(density_sum, position, mass, h, box)
+    _, frozen = _counts(_tool().probed(density_sum, "frozen_hot", N_SPH), position, mass, h, box)
+    clump = mass == 0.3
+    updated = hydra_update(h, frozen, N_SPH, 0.0)
+    assert np.array_equal(updated[~clump], h[~clump])
+    assert np.array_equal(frozen[clump], plain[clump])
+    assert not np.allclose(hydra_update(h, plain, N_SPH, 0.0)[~clump], h[~clump])
