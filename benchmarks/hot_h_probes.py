@@ -24,6 +24,7 @@ probe's runs are read by the same code, so the two differ by the count alone.
 
 import argparse
 import json
+import shutil
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -153,7 +154,24 @@ def record_path(arm, suffix):
     return RESULTS / f"hot_h_probe_{arm}.{suffix}"
 
 
+def stored_runs(arm):
+    """The committed copies of an arm's runs (metrics, parameters, log; no figures)."""
+    return RESULTS / "hot_h_probes" / arm
+
+
+def keep(folder, arm):
+    """Copy the runs' metrics.json, params.json and run.log into stored_runs(arm)."""
+    target = stored_runs(arm)
+    for metrics in sorted(Path(folder).glob("*/metrics.json")):
+        case = target / metrics.parent.name
+        case.mkdir(parents=True, exist_ok=True)
+        for name in ("metrics.json", "params.json", "run.log"):
+            shutil.copyfile(metrics.parent / name, case / name)
+    return target
+
+
 def collect(arm, folder, defaults):
+    folder = keep(folder, arm)
     probe = measured(folder)
     base = measured(defaults)
     if probe is None or base is None:
@@ -166,7 +184,7 @@ def collect(arm, folder, defaults):
     default_runs = [run.summary for model in mechanism.setting_models(
         ablation_models(defaults), drag_fixed.Params)["defaults"].values()
         for run in model.realisations]
-    record = {"arm": arm, "probe_folder": str(folder), "defaults_folder": str(Path(defaults).resolve()),
+    record = {"arm": arm, "probe_folder": _relative(folder), "defaults_folder": str(Path(defaults).resolve()),
               "code_hash": sorted({s["code_hash"] for s in runs}),
               "defaults_code_hash": sorted({s["code_hash"] for s in default_runs}),
               "git_revision": sorted({s["git_revision"] for s in runs}),
@@ -184,13 +202,28 @@ def verdicts(record):
 
     found = {"defaults": {q: tuple(v) for q, v in record["defaults"].items()},
              "probe": {q: tuple(v) for q, v in record["probe"].items()}}
+    _, _, condition, setting = WHAT[record["arm"]]
     separation = mechanism.rise(found, "E", "probe")
     edges = ("undecided" if not np.isfinite(separation) else
              f"the edges separate when {condition}"
              if separation > mechanism.PINNING_SIGNIFICANCE else "the edges stay together")
-    _, _, condition, setting = WHAT[record["arm"]]
     spread = mechanism.spread_verdict(found, "probe", setting)
     return record["pinning"]["probe"], edges, separation, spread
+
+
+def information(record):
+    """The probe's drags against the paper's and the steps of set 5's order, in standard errors
+    of the difference (information, beside the rules)."""
+    from comparisons.drag import stats
+
+    probe = record["probe"]
+    ratios = ", ".join(f"{m} {probe[f'drag {m}'][0] / PAPER_DRAGS[m]:.3g}" for m in PAPER_DRAGS)
+    steps = ", ".join(
+        f"{a} - {b} {stats.significance(*probe[f'drag {a}'], *probe[f'drag {b}']):+.2g}"
+        for a, b in zip(MEANS, MEANS[1:]))
+    return (f"Information: the probe's drags over the paper's: {ratios}; the steps of the "
+            f"order kernel > arithmetic > geometric > harmonic in standard errors of the "
+            f"difference: {steps}.")
 
 
 def _relative(path):
@@ -214,7 +247,8 @@ def markdown(record):
              "the test and its rules, fixed before the runs). An experiment on the mechanism, patched from outside the "
              "engine: it judges no engine and enters no report verdict. "
              f"{record['runs']} runs, run code {', '.join(record['code_hash'])} (the engine "
-             f"unchanged; revision {', '.join(r[:12] for r in record['git_revision'])}; the "
+             f"unchanged; revision {', '.join(record['git_revision'])}, '-dirty' for edits outside the "
+             f"hashed run code; the "
              f"defaults' runs: {', '.join(record['defaults_code_hash'])}), "
              f"{record['wall_s'] / 3600:.2f} h of run time; the defaults are the full tier's "
              f"set-5 runs in `{_relative(record['defaults_folder'])}`.", "",
@@ -224,18 +258,67 @@ def markdown(record):
              f"2. **{edges}** (E moved by {separation:+.2f} standard errors of the difference "
              "from the defaults').",
              f"3. **{spread}**; K/H {_cell(k_over_h)} against the paper's {PAPER_K_OVER_H} "
-             "(information).", "",
+             "(information).", "", information(record), "",
              "## The quantities (mean ± standard error over the three seeds)", "",
              f"| quantity | defaults | {ARMS[arm]} |", "|---|---|---|"]
     lines += [f"| {q} | {_cell(record['defaults'][q])} | {_cell(record['probe'][q])} |"
               for q in QUANTITIES]
-    lines += ["", "Drags in 1e35 dyne (the paper's: kernel 14, arithmetic 10, harmonic 6); edges, "
+    lines += ["", f"![set 5's drag and void edge per mean]({FIGURE.name})", "",
+              "Drags in 1e35 dyne (the paper's: kernel 14, arithmetic 10, harmonic 6); edges, "
               "nominal 2 h_ij (of the unperturbed h_hot and h_clump), 2 h_clump, h_clump and "
               "r_half in kpc; h at the edge in units of the "
               "unperturbed h_hot; N at the edge in particles; K/H the kernel-averaged drag over "
               "the harmonic one; S = R_eff(arithmetic) / R_eff(harmonic); E = edge(arithmetic) / "
               "edge(harmonic)."]
     return "\n".join(lines) + "\n"
+
+
+FIGURE = RESULTS / "hot_h_probes.png"
+STYLE = {"clump_blind": ("tab:blue", "D"), "frozen_hot": ("tab:orange", "s")}  # colour, marker
+PAPER_DRAGS = {"kernel": 14.0, "arithmetic": 10.0, "harmonic": 6.0}  # 1e35 dyne, sec. 5.1.4
+
+
+def figure(records, path=FIGURE):
+    """Set 5's drag and void edge per mean: the defaults, each arm recorded, the paper's drags
+    and each mean's nominal 2 h_ij."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from comparisons.common.plotting import save_figure
+
+    arms = [("defaults", records[0]["defaults"], "0.3", "o")]
+    arms += [(ARMS[r["arm"]], r["probe"], *STYLE[r["arm"]]) for r in records]
+    x = np.arange(len(MEANS))
+    fig, (drag, edge) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, (label, found, colour, marker) in enumerate(arms):
+        shift = (k - (len(arms) - 1) / 2) * 0.12
+        for axis, quantity in ((drag, "drag"), (edge, "edge")):
+            values = [found[f"{quantity} {m}"] for m in MEANS]
+            axis.errorbar(x + shift, [v for v, _ in values],
+                          yerr=[e if np.isfinite(e) else 0.0 for _, e in values], color=colour,
+                          marker=marker, ls="none", capsize=3, label=label)
+    paper = [PAPER_DRAGS.get(m, np.nan) for m in MEANS]
+    drag.plot(x, paper, "k_", ms=22, mew=2, label="Tittley+2001 sec. 5.1.4")
+    nominal = [records[0]["defaults"][f"nominal {m}"][0] for m in MEANS]
+    edge.plot(x, nominal, "k_", ms=22, mew=2, label="nominal 2 h_ij (unperturbed h)")
+    edge.axhline(records[0]["defaults"]["2 h_clump"][0], color="0.5", ls=":", lw=1,
+                 label="2 h_clump")
+    for axis, ylabel in ((drag, "drag [1e35 dyne]"), (edge, "void edge [kpc]")):
+        axis.set_xticks(x, MEANS)
+        axis.set_ylabel(ylabel)
+        axis.legend(fontsize=8)
+    drag.set_title("set 5 (1e8 K, Mach 1): drag, mean ± SE of 3 seeds", fontsize=9)
+    edge.set_title("hot gas's void edge about the clump", fontsize=9)
+    fig.text(0.01, 0.005, "benchmarks/hot_h_probes.py from "
+             + ", ".join(record_path(r["arm"], "json").name for r in records)
+             + "; run code " + ", ".join(sorted({h for r in records for h in r["code_hash"]})),
+             fontsize=7, color="0.35")
+    fig.tight_layout(rect=(0, 0.03, 1, 1))
+    save_figure(fig, path)
+    plt.close(fig)
+    return path
 
 
 def main(argv=None):
@@ -258,6 +341,9 @@ def main(argv=None):
         text = markdown(json.loads(record_path(args.arm, "json").read_text()))
         if args.write:
             record_path(args.arm, "md").write_text(text)
+            recorded = [json.loads(record_path(a, "json").read_text()) for a in ARMS
+                        if record_path(a, "json").exists()]
+            figure(recorded)
         print(text)
 
 

@@ -3,7 +3,9 @@ clump-blind h probe" and "The frozen hot h bracket"): a hot particle's N_neigh m
 the clump particles within its 2 h_i, periodic images included, or be N_SPH, so that hydra's
 update keeps its h; nothing else may change."""
 
+import copy
 import importlib.util
+import json
 from pathlib import Path
 
 import numpy as np
@@ -86,3 +88,37 @@ def test_a_frozen_hot_h_is_kept_by_hydras_update_and_the_clumps_is_not():
     assert np.array_equal(updated[~clump], h[~clump])
     assert np.array_equal(frozen[clump], plain[clump])
     assert not np.allclose(hydra_update(h, plain, N_SPH, 0.0)[~clump], h[~clump])
+
+
+@pytest.mark.parametrize("arm", ["clump_blind", "frozen_hot"])
+def test_each_committed_record_is_its_scripts_output_of_the_committed_runs(arm):
+    tool = _tool()
+    path = tool.record_path(arm, "json")
+    if not path.exists():
+        pytest.skip(f"no record of the {arm} arm committed")
+    record = json.loads(path.read_text())
+    assert tool.record_path(arm, "md").read_text() == tool.markdown(record)
+    stored = sorted(tool.stored_runs(arm).glob("*/metrics.json"))
+    assert len(stored) == record["runs"] == 12
+    again = {q: list(v) for q, v in tool.measured(tool.stored_runs(arm)).items()
+             if q in record["probe"]}
+    assert json.dumps(record["probe"], sort_keys=True) == json.dumps(again, sort_keys=True)
+
+
+def test_the_rules_say_no_for_a_probe_equal_to_the_defaults_and_yes_for_a_separated_one():
+    # a control: the defaults read as the probe must give "stay together" and "does not
+    # restore"; the same record with E and K/H moved up by 3 standard errors must say yes
+    tool = _tool()
+    record = json.loads(tool.record_path("frozen_hot", "json").read_text())
+    same = copy.deepcopy(record)
+    same["probe"] = copy.deepcopy(record["defaults"])
+    _, edges, separation, spread = tool.verdicts(same)
+    assert edges == "the edges stay together" and separation == 0.0
+    assert spread == "a frozen hot h does not restore the spread"
+    moved = copy.deepcopy(same)
+    for quantity in ("E", "K/H"):
+        value, error = moved["probe"][quantity]
+        moved["probe"][quantity] = [value + 3.0 * np.hypot(error, error), error]
+    _, edges, _, spread = tool.verdicts(moved)
+    assert edges == "the edges separate when the hot h is frozen"
+    assert spread == "a frozen hot h restores the spread"
