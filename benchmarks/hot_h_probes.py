@@ -83,19 +83,26 @@ def probed(density_sum, arm, n_sph):
     return wrapped
 
 
-ARMS = {"clump_blind": "clump-blind h", "frozen_hot": "frozen hot h"}  # the cases' prefix
+ARMS = {"clump_blind": "clump-blind h", "frozen_hot": "frozen hot h",
+        "h_limit": "h change limited"}  # the cases' prefix
+PATCHED = ("clump_blind", "frozen_hot")  # the arms that alter N_neigh; the others set options
+SETTING = {"h_limit": {"h_change_limit": 0.001}}  # an arm's engine options (spf.physics.Hydro)
 WHAT = {"clump_blind": ("The clump-blind h probe", "the hot particles' N_neigh for hydra's h "
                         "update leaves out the clump's particles", "the hot h ignores the clump",
                         "a clump-blind h"),
         "frozen_hot": ("The frozen hot h bracket", "the hot particles' N_neigh for hydra's h "
                        "update is N_SPH, so their h stays the glass's", "the hot h is frozen",
-                       "a frozen hot h")}  # (plan's section, what it does, edges', spread's)
+                       "a frozen hot h"),
+        "h_limit": ("The h-change limit at 0.1 %", "hydra's h update may change h by at most "
+                    "0.1 % per step (Hydro.h_change_limit 0.001), the engine's own option",
+                    "h changes slowly", "h's change limited to 0.1 % per step")}
+# (plan's section, what it does, edges', spread's)
 
 
 def cases(arm):
     from comparisons.drag import cases as drag_cases
 
-    return drag_cases.set5_setting_cases(ARMS[arm], [{}])
+    return drag_cases.set5_setting_cases(ARMS[arm], [SETTING.get(arm, {})])
 
 
 def run_one(item):
@@ -104,8 +111,9 @@ def run_one(item):
     from comparisons.harness.runner import resolve_params, run_scene
     from comparisons.scenes import drag_fixed
 
-    n_sph = resolve_params(drag_fixed, overrides).n_sph
-    spf.terms.density_sum = probed(spf.terms.density_sum, arm, n_sph)
+    if arm in PATCHED:
+        n_sph = resolve_params(drag_fixed, overrides).n_sph
+        spf.terms.density_sum = probed(spf.terms.density_sum, arm, n_sph)
     run_scene(drag_fixed, overrides, out_dir=out, progress=False, case=name, force=True,
               write_snapshots=False)
     return name
@@ -134,16 +142,25 @@ def ablation_models(folder):
     return ablation.claiming_models(summaries(folder), drag_fixed.Params)
 
 
-def measured(folder):
-    """mechanism.measure's quantities of the set-5 runs in ``folder`` (their "defaults" entry:
-    the runs carry the scene's default parameters), with each mean's drag in 1e35 dyne."""
+def measured(folder, setting=None):
+    """mechanism.measure's quantities of the set-5 runs in ``folder`` at ``setting`` (engine
+    options; None: the scene's defaults), with each mean's drag in 1e35 dyne. A setting the
+    report does not list is added to mechanism.SETTINGS for the call."""
+    from comparisons.drag import cases as drag_cases
     from comparisons.drag import mechanism
     from comparisons.scenes import drag_fixed
 
-    models = ablation_models(folder)
-    found = mechanism.measure(models, drag_fixed.Params).get("defaults")
+    label = drag_cases.setting_label(setting or {})
+    listed = mechanism.SETTINGS
+    if setting and setting not in listed:
+        mechanism.SETTINGS = (*listed, setting)
+    try:
+        models = ablation_models(folder)
+        found = mechanism.measure(models, drag_fixed.Params).get(label)
+        by_mean = mechanism.setting_models(models, drag_fixed.Params).get(label)
+    finally:
+        mechanism.SETTINGS = listed
     if found is not None:
-        by_mean = mechanism.setting_models(models, drag_fixed.Params)["defaults"]
         for name in MEANS:
             found[f"drag {name}"] = mechanism._mean_and_error(by_mean[name].values("drag")
                                                               / 1e35)
@@ -172,7 +189,7 @@ def keep(folder, arm):
 
 def collect(arm, folder, defaults):
     folder = keep(folder, arm)
-    probe = measured(folder)
+    probe = measured(folder, SETTING.get(arm))
     base = measured(defaults)
     if probe is None or base is None:
         raise SystemExit(f"hot_h_probes: set 5 in all four means missing in "

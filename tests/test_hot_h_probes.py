@@ -90,7 +90,7 @@ def test_a_frozen_hot_h_is_kept_by_hydras_update_and_the_clumps_is_not():
     assert not np.allclose(hydra_update(h, plain, N_SPH, 0.0)[~clump], h[~clump])
 
 
-@pytest.mark.parametrize("arm", ["clump_blind", "frozen_hot"])
+@pytest.mark.parametrize("arm", ["clump_blind", "frozen_hot", "h_limit"])
 def test_each_committed_record_is_its_scripts_output_of_the_committed_runs(arm):
     tool = _tool()
     path = tool.record_path(arm, "json")
@@ -100,7 +100,8 @@ def test_each_committed_record_is_its_scripts_output_of_the_committed_runs(arm):
     assert tool.record_path(arm, "md").read_text() == tool.markdown(record)
     stored = sorted(tool.stored_runs(arm).glob("*/metrics.json"))
     assert len(stored) == record["runs"] == 12
-    again = {q: list(v) for q, v in tool.measured(tool.stored_runs(arm)).items()
+    again = {q: list(v) for q, v in
+             tool.measured(tool.stored_runs(arm), tool.SETTING.get(arm)).items()
              if q in record["probe"]}
     assert json.dumps(record["probe"], sort_keys=True) == json.dumps(again, sort_keys=True)
 
