@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from comparisons.drag import diagnostics, mechanism
+from comparisons.drag import cases, diagnostics, mechanism
 from spf.integrator import run
 from spf.particles import Box, Particles
 from spf.physics import ConstantVelocity, GroupNeighbourhood, Gravity, Hydro
@@ -213,11 +213,15 @@ def test_the_clump_floor_setting_keeps_the_medium_floor():
     assert dict(hydro.h_min_groups) == {setup.MEDIUM: setup.medium_h_floor(default)}
 
 
-def test_the_lag_rule():
-    lag = mechanism.LAG_SETTING
-    assert mechanism.lag_rule(_found(defaults={}, **{lag: {"S": (1.2, 0.03)}})) == "supported"
-    assert mechanism.lag_rule(_found(defaults={}, **{lag: {}})) == "not supported"
-    assert mechanism.lag_rule(_found(**{lag: {}})) is None
+@pytest.mark.parametrize("limit", cases.MECHANISM_H_CHANGE_LIMITS)
+def test_the_lag_rule(limit):
+    lag = mechanism.LAG_SETTINGS[limit]
+    restored = _found(defaults={}, **{lag: {"S": (1.2, 0.03)}})
+    assert mechanism.lag_rule(restored, limit) == "supported"
+    assert mechanism.lag_rule(_found(defaults={}, **{lag: {}}), limit) == "not supported"
+    assert mechanism.lag_rule(_found(**{lag: {}}), limit) is None
+    other = [x for x in cases.MECHANISM_H_CHANGE_LIMITS if x != limit][0]
+    assert mechanism.lag_rule(restored, other) is None
 
 
 @pytest.mark.parametrize("kernel", ["cubic_spline", "cubic_spline_tc92", "wendland_c2"])

@@ -286,13 +286,16 @@ def decelerating_tiers(params_class):
 # holding the clump at its kernel's rim, 2h = r, must shrink h by ~1.25 kpc per step, 2.5 % of
 # an h of 50 kpc; hydra's own relaxation allows ~7 % at twice N_SPH).
 MECHANISM_FLOOR, MECHANISM_H_CHANGE_LIMIT = 0.5, 0.01
+# and at a tenth of it (docs/mechanism_plan.md, "The h-change limit at 0.1 %": the frozen hot h
+# bracket restored the spread that the 1 % limit did not; the rule is the lag rule's)
+MECHANISM_H_CHANGE_LIMITS = (MECHANISM_H_CHANGE_LIMIT, 0.001)
 # The third test (docs/mechanism_plan.md, "The clump's floor"): the clump's floor halved while the
 # medium keeps its own (h_min halved, the medium's floor twice the new h_min: 36 kpc as before).
 CLUMP_FLOOR = 0.5
 CLUMP_FLOOR_SETTING = {"h_min_kpc": CLUMP_FLOOR * setup.DragParams.h_min_kpc,
                        "medium_h_floor": 1.0 / CLUMP_FLOOR}
 MECHANISM_SETTINGS = ({"medium_h_floor": MECHANISM_FLOOR},
-                      {"h_change_limit": MECHANISM_H_CHANGE_LIMIT},
+                      *({"h_change_limit": limit} for limit in MECHANISM_H_CHANGE_LIMITS),
                       CLUMP_FLOOR_SETTING)
 
 

@@ -24,7 +24,7 @@ arithmetic edge over the defaults' is given beside them, without a verdict: the 
 a larger radius at the lower floor, and the edge is measured from its centre.
 
 The lag rule (fixed with the setting, before its runs), at hydra's h change held to
-h_change_limit per step: the lead predicts that a lagging h separates the edges and restores the
+h_change_limit per step (1 %, and 0.1 % since the frozen hot h bracket, docs/mechanism_plan.md): the lead predicts that a lagging h separates the edges and restores the
 spread; "supported" when K/H or S rises above the defaults' by more than PINNING_SIGNIFICANCE
 standard errors of the difference, "not supported" otherwise, the pinning verdict beside it.
 
@@ -74,7 +74,9 @@ def pinning(ratio, error, nominal, significance=PINNING_SIGNIFICANCE):
 
 
 FLOOR_SETTING = cases.setting_label({"medium_h_floor": cases.MECHANISM_FLOOR})
-LAG_SETTING = cases.setting_label({"h_change_limit": cases.MECHANISM_H_CHANGE_LIMIT})
+LAG_SETTINGS = {limit: cases.setting_label({"h_change_limit": limit})
+                for limit in cases.MECHANISM_H_CHANGE_LIMITS}
+LAG_SETTING = LAG_SETTINGS[cases.MECHANISM_H_CHANGE_LIMIT]
 CLUMP_FLOOR_SETTING = cases.setting_label(cases.CLUMP_FLOOR_SETTING)
 
 
@@ -144,9 +146,10 @@ def clump_floor_rule(found):
     return (edges, spread, separation, *edge_ratio(found, CLUMP_FLOOR_SETTING))
 
 
-def lag_rule(found):
-    """"supported", "not supported", or None when the lag setting or the defaults did not run."""
-    restored = spread_restored(found, LAG_SETTING)
+def lag_rule(found, limit=cases.MECHANISM_H_CHANGE_LIMIT):
+    """"supported", "not supported", or None when the lag setting at ``limit`` (one of
+    cases.MECHANISM_H_CHANGE_LIMITS) or the defaults did not run."""
+    restored = spread_restored(found, LAG_SETTINGS[limit])
     if restored is None:
         return None
     return "supported" if restored else "not supported"
@@ -254,16 +257,17 @@ def rows(models, params_class):
             f"{found[CLUMP_FLOOR_SETTING]['pinning']}; arithmetic edge over the defaults' "
             f"{ratio:.3g} ± {error:.2g} (the relaxed clump is larger at the lower floor); rule "
             "fixed before the runs, docs/mechanism_plan.md"))
-    lag = lag_rule(found)
-    if lag is not None:
-        sigmas = {q: rise(found, q, LAG_SETTING) for q in ("K/H", "S")}
+    for limit, label in LAG_SETTINGS.items():
+        lag = lag_rule(found, limit)
+        if lag is None:
+            continue
+        sigmas = {q: rise(found, q, label) for q in ("K/H", "S")}
         out.append(checks.info(
-            f"{PREFIX}: the lag rule (rise with h's change held to "
-            f"{cases.MECHANISM_H_CHANGE_LIMIT:.0%} per step, larger of K/H "
-            f"and S, in standard errors; > {PINNING_SIGNIFICANCE:g}: supported)",
+            f"{PREFIX}: the lag rule (rise with h's change held to {limit * 100:g}% per step, "
+            f"larger of K/H and S, in standard errors; > {PINNING_SIGNIFICANCE:g}: supported)",
             max(sigmas.values()), "standard errors",
             f"{lag}: K/H {sigmas['K/H']:+.2f}, S {sigmas['S']:+.2f}; pinning there: "
-            f"{found[LAG_SETTING]['pinning']} (rule fixed before the runs, "
+            f"{found[label]['pinning']} (rule fixed before the runs, "
             "comparisons.drag.mechanism)"))
     return out
 

@@ -239,7 +239,7 @@ def _mechanism(summaries):
                      f"{_g(f['E nominal'][0])}): {f['pinning']}; 2 h_clump "
                      f"{_g(f['2 h_clump'][0])} kpc; K/H {_g(f['K/H'][0])}; hot h at the edge / "
                      f"h_hot {_g(f['h_edge/h_hot arithmetic'][0])} (arithmetic).")
-    floor, lag = mechanism.floor_rule(found), mechanism.lag_rule(found)
+    floor = mechanism.floor_rule(found)
     verdicts = []
     if floor is not None:
         verdicts.append(f"with the medium's floor halved, {floor[0]} and {floor[1]} (edge ratio "
@@ -252,9 +252,11 @@ def _mechanism(summaries):
             f"{found[mechanism.CLUMP_FLOOR_SETTING]['pinning']}) and {clump[1]} (the "
             f"arithmetic edge over the defaults' {_g(clump[3])} ± {_g(clump[4])}; the clump "
             "relaxes larger at the lower floor)")
-    if lag is not None:
-        verdicts.append(f"with h's change held to {cases.MECHANISM_H_CHANGE_LIMIT:.0%} per "
-                        f"step, the lead is {lag}")
+    for limit in cases.MECHANISM_H_CHANGE_LIMITS:
+        lag = mechanism.lag_rule(found, limit)
+        if lag is not None:
+            verdicts.append(f"with h's change held to {limit * 100:g}% per step, the lead is {lag} "
+                            f"(K/H {_g(found[mechanism.LAG_SETTINGS[limit]]['K/H'][0])})")
     return ("The drag mechanism (issue 24; every drag run records the hot gas about the clump, "
             "comparisons.drag.diagnostics; the void edge is where the stacked density of hot "
             f"particles first reaches {diagnostics.EDGE_LEVEL:g} of the mean, and the "
