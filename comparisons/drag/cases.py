@@ -41,7 +41,11 @@ SOFTENING_AS_EXTENT_KPC = round(72.0 / SPLINE_CONVENTIONS["gadget"], 1)  # a spl
 FURTHER_AXES = {"alpha": (1.0, 0.5), "beta": (2.0, 1.0), "eta2": (Hydro.eta2, 0.001, 0.1),
                 "balsara": (False, True),
                 "softening_kpc": (72.0, SOFTENING_AS_EXTENT_KPC),
-                "courant": (Hydro.courant, 2.0 * Hydro.courant)}
+                "courant": (Hydro.courant, 2.0 * Hydro.courant),
+                # hydra's h update held to 0.1 % per step: added 2026-12-25 after set 5's probes
+                # (docs/mechanism_plan.md, "The h-change limit at 0.1 %") restored its spread, so
+                # that every other claim the ablation judges is measured under it too
+                "h_change_limit": (setup.DragParams.h_change_limit, 0.001)}
 
 # The options the ablation varies, each with its values, the default first (issue 12 item 3:
 # the engine's unstated choices, and the clump's preparation).
