@@ -331,7 +331,9 @@ def figure(records, path=FIGURE):
     for axis, ylabel in ((drag, "drag [1e35 dyne]"), (edge, "void edge [kpc]")):
         axis.set_xticks(x, MEANS)
         axis.set_ylabel(ylabel)
-        axis.legend(fontsize=8)
+        low, high = axis.get_ylim()
+        axis.set_ylim(low, high + 0.35 * (high - low))  # room for the legend above the points
+        axis.legend(fontsize=7, ncol=2, loc="upper center")
     drag.set_title("set 5 (1e8 K, Mach 1): drag, mean ± SE of 3 seeds", fontsize=9)
     edge.set_title("hot gas's void edge about the clump", fontsize=9)
     fig.text(0.01, 0.005, "benchmarks/hot_h_probes.py from "
