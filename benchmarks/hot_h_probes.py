@@ -201,7 +201,8 @@ def collect(arm, folder, defaults):
     default_runs = [run.summary for model in mechanism.setting_models(
         ablation_models(defaults), drag_fixed.Params)["defaults"].values()
         for run in model.realisations]
-    record = {"arm": arm, "probe_folder": _relative(folder), "defaults_folder": str(Path(defaults).resolve()),
+    record = {"arm": arm, "probe_folder": _relative(folder),
+              "defaults_folder": _relative(Path(defaults).resolve()),
               "code_hash": sorted({s["code_hash"] for s in runs}),
               "defaults_code_hash": sorted({s["code_hash"] for s in default_runs}),
               "git_revision": sorted({s["git_revision"] for s in runs}),

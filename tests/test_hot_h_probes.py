@@ -93,10 +93,7 @@ def test_a_frozen_hot_h_is_kept_by_hydras_update_and_the_clumps_is_not():
 @pytest.mark.parametrize("arm", ["clump_blind", "frozen_hot", "h_limit"])
 def test_each_committed_record_is_its_scripts_output_of_the_committed_runs(arm):
     tool = _tool()
-    path = tool.record_path(arm, "json")
-    if not path.exists():
-        pytest.skip(f"no record of the {arm} arm committed")
-    record = json.loads(path.read_text())
+    record = json.loads(tool.record_path(arm, "json").read_text())
     assert tool.record_path(arm, "md").read_text() == tool.markdown(record)
     stored = sorted(tool.stored_runs(arm).glob("*/metrics.json"))
     assert len(stored) == record["runs"] == 12
